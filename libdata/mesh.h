@@ -1,0 +1,38 @@
+// Triangle meshes in metres, with optional per-vertex colours and UV texture.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "libdata/image.h"
+
+namespace gtforge {
+
+struct TriangleMesh {
+  std::string name;                              // where it came from (file path), for messages
+  std::vector<Eigen::Vector3f> vertices;         // metres, model frame
+  std::vector<Eigen::Vector3i> faces;            // counter-clockwise seen from outside
+  std::vector<Eigen::Vector3f> vertex_colors;    // empty or one per vertex, RGB in [0, 1]
+  std::vector<Eigen::Vector2f> uvs;              // empty or one per vertex; v = 0 at the image top
+  Image8 texture;                                // RGB texture sampled by `uvs`; empty if none
+  Eigen::Vector3f base_color{0.7f, 0.7f, 0.7f};  // diffuse colour when there is no other
+
+  // Throws std::invalid_argument with `name` and the reason: no faces, non-finite vertices,
+  // face indices out of range, colour/uv arrays of the wrong size.
+  void Check() const;
+  // Axis-aligned bounds of the vertices.
+  Eigen::Vector3f Min() const;
+  Eigen::Vector3f Max() const;
+  void Scale(float s);
+  void Translate(const Eigen::Vector3f& d);
+};
+
+// Shapes with known geometry, for tests, samples and benchmarks. Outward CCW faces.
+TriangleMesh MakeBox(const Eigen::Vector3f& size);  // centred at the origin
+TriangleMesh MakeSubdividedBox(const Eigen::Vector3f& size, int n);  // n x n quads per face
+TriangleMesh MakeUvSphere(float radius, int rings, int segments);
+TriangleMesh MakeTorus(float major_radius, float minor_radius, int rings, int segments);
+TriangleMesh MakePlane(float size_x, float size_y);  // z = 0, normal +z, centred
+
+}  // namespace gtforge

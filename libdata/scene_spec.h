@@ -1,0 +1,101 @@
+// What `gtforge render` generates, as parsed from a scene spec JSON (formats/scene_spec_json.h).
+// All lengths are metres, all paths absolute (resolved against the spec file's folder).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "libdata/bop.h"
+#include "libdata/camera.h"
+#include "libdata/rigid3.h"
+
+namespace gtforge {
+
+struct ModelSpec {
+  int obj_id = 0;         // BOP obj_id, unique, > 0
+  std::string path;       // mesh file (anything formats/mesh_io.h loads)
+  double scale = 1.0;     // file units -> metres (0.001 for a mesh in millimetres)
+};
+
+struct DistractorSpec {   // rendered, occludes, never annotated
+  std::string path;
+  double scale = 1.0;
+};
+
+struct ObjectPose {       // an object at an explicit pose
+  int obj_id = 0;
+  Rigid3 world_from_model;
+};
+
+// Random placement: `count` objects drawn (with replacement) from `obj_ids` (all models if empty)
+// plus `num_distractors` distractors, each resting in a stable pose on the support plane z = 0,
+// random yaw, random position in the `area` rectangle centred at the origin, non-overlapping.
+struct PlacementSpec {
+  int count = 0;
+  std::vector<int> obj_ids;
+  int num_distractors = 0;
+  Eigen::Vector2d area{0.6, 0.6};  // metres, x by y
+  double min_gap = 0.005;          // metres between footprints
+  int max_tries = 1000;            // per object, before the scene is reported as too crowded
+};
+
+struct SupportSpec {       // the plane z = 0 the objects rest on
+  bool visible = true;
+  Eigen::Vector2d size{1.0, 1.0};
+  Eigen::Vector3f color{0.55f, 0.55f, 0.5f};
+  std::string texture;     // optional image path mapped over the plane
+};
+
+enum class CameraMode { kExplicit, kOrbit, kHemisphere };
+
+struct CameraSpec {
+  CameraMode mode = CameraMode::kHemisphere;
+  std::vector<Rigid3> cam_from_world;        // kExplicit: one per frame
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();  // kOrbit, kHemisphere: look-at point
+  double radius = 0.8;                       // kOrbit: distance to the target
+  double elevation_deg = 35;                 // kOrbit: above the support plane
+  Eigen::Vector2d distance{0.5, 1.0};        // kHemisphere: [min, max] distance
+  Eigen::Vector2d elevation_range_deg{20, 70};  // kHemisphere: [min, max] elevation
+  double jitter_deg = 0;                     // kOrbit/kHemisphere: random rotation of the view
+};
+
+struct LightSpec {
+  Eigen::Vector3d position{0, 0, 2};  // world, metres; a point light
+  double intensity = 0.8;
+};
+
+struct BackgroundSpec {
+  Eigen::Vector3f color{0, 0, 0};   // RGB in [0, 1] where no geometry is hit
+  std::vector<std::string> images;  // if set, one drawn per frame, resized to the image
+};
+
+struct RenderSpec {
+  int supersample = 1;     // S x S RGB samples per pixel (depth/masks: always the centre ray)
+  bool normals = false;    // also write camera-frame normals
+  bool depth_exr = false;  // also write float32 EXR depth in metres
+};
+
+struct SceneSpec {
+  std::string source;                 // the spec file, for messages
+  uint64_t seed = 0;
+  int num_scenes = 1;
+  int frames_per_scene = 1;           // kExplicit: the number of poses
+  std::string split = "train_pbr";
+  PinholeCamera camera;
+  double depth_scale = 0.1;           // depth PNG unit in mm
+  std::vector<ModelSpec> models;
+  std::vector<DistractorSpec> distractors;
+  SupportSpec support;
+  bool has_support = true;
+  std::vector<ObjectPose> objects;    // explicit objects (in every scene)
+  PlacementSpec placement;            // random objects (redrawn per scene)
+  CameraSpec cameras;
+  std::vector<LightSpec> lights;
+  double ambient = 0.3;
+  BackgroundSpec background;
+  RenderSpec render;
+};
+
+}  // namespace gtforge
