@@ -1,0 +1,31 @@
+// Internals of MeshLibrary and RayScene, shared by render/*.cc (not a public header).
+#pragma once
+
+#include "render/embree_handles.h"
+#include "render/ray_scene.h"
+
+namespace gtforge {
+
+struct MeshLibrary::Impl {
+  embree::Device device;
+  std::vector<TriangleMesh> meshes;
+  std::vector<std::vector<Eigen::Vector3f>> normals;
+  std::vector<embree::Scene> prototypes;  // one scene with one triangle geometry per mesh
+};
+
+struct RayScene::Impl {
+  std::shared_ptr<const MeshLibrary::Impl> library;  // meshes and prototypes, kept alive
+  std::vector<MeshInstance> instances;
+  std::vector<Eigen::Matrix3f> normal_to_world;  // rotation of each instance
+  std::vector<bool> enabled;                     // empty: all instances are in `scene`
+  embree::Scene scene;                           // top level: instance i has geomID i
+  size_t triangles = 0;
+};
+
+// Builds the top-level scene over `instances` of `library`, marking only `enabled` ones
+// (all when empty).
+embree::Scene BuildInstanceScene(const MeshLibrary::Impl& library,
+                                 const std::vector<MeshInstance>& instances,
+                                 const std::vector<bool>& enabled);
+
+}  // namespace gtforge

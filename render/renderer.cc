@@ -1,0 +1,297 @@
+#include "render/renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "libdata/parallel.h"
+#include "render/ray_scene_impl.h"
+
+namespace gtforge {
+
+namespace {
+
+constexpr int kTile = 16;  // tile side; packets are 4x4
+
+// Camera centre and rotation in world coordinates, as floats for Embree.
+struct WorldCamera {
+  Eigen::Vector3f origin;
+  Eigen::Matrix3f world_from_cam;
+  const PinholeCamera* camera;
+
+  WorldCamera(const PinholeCamera& cam, const Rigid3& cam_from_world) : camera(&cam) {
+    const Rigid3 world_from_cam_pose = Inverse(cam_from_world);
+    origin = world_from_cam_pose.translation.cast<float>();
+    world_from_cam = world_from_cam_pose.rotation.cast<float>();
+  }
+  // World direction of the ray through (u, v); its parameter t is camera depth.
+  Eigen::Vector3f Direction(double u, double v) const {
+    return world_from_cam * camera->RayDirection(u, v).cast<float>();
+  }
+};
+
+// Traces the 4x4 block with top-left pixel (x0, y0); lanes outside [x_end, y_end) are masked.
+void TraceBlock(RTCScene scene, const WorldCamera& wc, int x0, int y0, int x_end, int y_end,
+                RTCRayHit16& rh, int valid[16]) {
+  for (int i = 0; i < 16; ++i) {
+    const int x = x0 + (i & 3), y = y0 + (i >> 2);
+    valid[i] = (x < x_end && y < y_end) ? -1 : 0;
+    const Eigen::Vector3f d = wc.Direction(x, y);
+    rh.ray.org_x[i] = wc.origin.x();
+    rh.ray.org_y[i] = wc.origin.y();
+    rh.ray.org_z[i] = wc.origin.z();
+    rh.ray.dir_x[i] = d.x();
+    rh.ray.dir_y[i] = d.y();
+    rh.ray.dir_z[i] = d.z();
+    rh.ray.tnear[i] = 0.f;
+    rh.ray.tfar[i] = std::numeric_limits<float>::infinity();
+    rh.ray.mask[i] = 0xFFFFFFFFu;
+    rh.ray.time[i] = 0.f;
+    rh.ray.flags[i] = 0;
+    rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+  }
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  rtcIntersect16(valid, scene, &context, &rh);
+}
+
+RayHit LaneHit(const RTCRayHit16& rh, int i) {
+  RayHit h;
+  if (rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) return h;
+  h.t = rh.ray.tfar[i];
+  h.instance = static_cast<int>(rh.hit.instID[0][i]);
+  h.primitive = static_cast<int>(rh.hit.primID[i]);
+  h.u = rh.hit.u[i];
+  h.v = rh.hit.v[i];
+  return h;
+}
+
+Eigen::Vector3f SampleBilinear(const Image8& img, float x, float y) {
+  x = std::clamp(x, 0.f, float(img.width - 1));
+  y = std::clamp(y, 0.f, float(img.height - 1));
+  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+  const int x1 = std::min(x0 + 1, img.width - 1), y1 = std::min(y0 + 1, img.height - 1);
+  const float fx = x - x0, fy = y - y0;
+  Eigen::Vector3f c;
+  for (int k = 0; k < 3; ++k) {
+    const float top = img.at(x0, y0, k) * (1 - fx) + img.at(x1, y0, k) * fx;
+    const float bottom = img.at(x0, y1, k) * (1 - fx) + img.at(x1, y1, k) * fx;
+    c[k] = (top * (1 - fy) + bottom * fy) / 255.f;
+  }
+  return c;
+}
+
+// Surface attributes at a hit, in world coordinates.
+struct SurfacePoint {
+  Eigen::Vector3f position, shading_normal, geometric_normal, albedo;
+};
+
+SurfacePoint Interpolate(const RayScene::Impl& s, const RayHit& hit, const Eigen::Vector3f& origin,
+                         const Eigen::Vector3f& dir) {
+  const MeshInstance& inst = s.instances[hit.instance];
+  const TriangleMesh& mesh = s.library->meshes[inst.mesh];
+  const auto& vn = s.library->normals[inst.mesh];
+  const Eigen::Vector3i f = mesh.faces[hit.primitive];
+  const float w0 = 1 - hit.u - hit.v, w1 = hit.u, w2 = hit.v;
+  const Eigen::Matrix3f& r = s.normal_to_world[hit.instance];
+  SurfacePoint p;
+  p.position = origin + hit.t * dir;
+  Eigen::Vector3f ng = r * (mesh.vertices[f[1]] - mesh.vertices[f[0]])
+                               .cross(mesh.vertices[f[2]] - mesh.vertices[f[0]]);
+  ng.normalize();
+  Eigen::Vector3f ns = (r * (w0 * vn[f[0]] + w1 * vn[f[1]] + w2 * vn[f[2]])).normalized();
+  if (ng.dot(dir) > 0) ng = -ng;  // face the viewer (open meshes are seen from both sides)
+  if (ns.dot(ng) < 0 || !ns.allFinite()) ns = ng;
+  p.geometric_normal = ng;
+  p.shading_normal = ns;
+  if (!mesh.uvs.empty() && !mesh.texture.empty()) {
+    Eigen::Vector2f uv = w0 * mesh.uvs[f[0]] + w1 * mesh.uvs[f[1]] + w2 * mesh.uvs[f[2]];
+    uv = uv.array() - uv.array().floor();  // repeat
+    p.albedo = SampleBilinear(mesh.texture, uv.x() * mesh.texture.width - 0.5f,
+                              uv.y() * mesh.texture.height - 0.5f);
+  } else if (!mesh.vertex_colors.empty()) {
+    p.albedo = w0 * mesh.vertex_colors[f[0]] + w1 * mesh.vertex_colors[f[1]] +
+               w2 * mesh.vertex_colors[f[2]];
+  } else {
+    p.albedo = mesh.base_color;
+  }
+  return p;
+}
+
+Eigen::Vector3f Shade(const RayScene& scene, const RayHit& hit, const Eigen::Vector3f& origin,
+                      const Eigen::Vector3f& dir, const RenderOptions& opt) {
+  const SurfacePoint p = Interpolate(scene.impl(), hit, origin, dir);
+  float light = static_cast<float>(opt.ambient);
+  const Eigen::Vector3f lift = p.geometric_normal * (1e-4f + 1e-5f * hit.t);
+  for (const PointLight& l : opt.lights) {
+    const Eigen::Vector3f to_light = l.position.cast<float>() - p.position;
+    const float ndotl = p.shading_normal.dot(to_light.normalized());
+    if (ndotl <= 0 || p.geometric_normal.dot(to_light) <= 0) continue;
+    if (opt.shadows && scene.Occluded(p.position + lift, to_light, 0.f, 0.9999f)) continue;
+    light += static_cast<float>(l.intensity) * ndotl;
+  }
+  return p.albedo * light;
+}
+
+Eigen::Vector3f Background(const RenderOptions& opt, const PinholeCamera& cam, double u, double v) {
+  if (!opt.background_image || opt.background_image->empty()) return opt.background;
+  const Image8& bg = *opt.background_image;
+  return SampleBilinear(bg, static_cast<float>((u + 0.5) * bg.width / cam.width - 0.5),
+                        static_cast<float>((v + 0.5) * bg.height / cam.height - 0.5));
+}
+
+void StoreRgb(Image8& rgb, int x, int y, const Eigen::Vector3f& c) {
+  for (int k = 0; k < 3; ++k) {
+    rgb.at(x, y, k) = static_cast<uint8_t>(std::lround(std::clamp(c[k], 0.f, 1.f) * 255.f));
+  }
+}
+
+}  // namespace
+
+FrameBuffers RenderFrame(const RayScene& scene, const PinholeCamera& camera,
+                         const Rigid3& cam_from_world, const RenderOptions& opt) {
+  camera.Check();
+  const int W = camera.width, H = camera.height, S = std::max(1, opt.supersample);
+  FrameBuffers out;
+  out.depth = ImageF(W, H, 1, 0.f);
+  out.instance = ImageI(W, H, 1, -1);
+  if (opt.rgb) out.rgb = Image8(W, H, 3, 0);
+  if (opt.normals) out.normals = ImageF(W, H, 3, 0.f);
+  const WorldCamera wc(camera, cam_from_world);
+  const RTCScene rtc_scene = scene.impl().scene.get();
+  const Eigen::Matrix3f cam_from_world_r = cam_from_world.rotation.cast<float>();
+  const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
+
+  ParallelFor(tiles_x * tiles_y, opt.threads, [&](int tile) {
+    const int tx = (tile % tiles_x) * kTile, ty = (tile / tiles_x) * kTile;
+    const int x_end = std::min(tx + kTile, W), y_end = std::min(ty + kTile, H);
+    alignas(64) RTCRayHit16 rh;
+    alignas(64) int valid[16];
+    for (int by = ty; by < y_end; by += 4) {
+      for (int bx = tx; bx < x_end; bx += 4) {
+        TraceBlock(rtc_scene, wc, bx, by, x_end, y_end, rh, valid);
+        for (int i = 0; i < 16; ++i) {
+          if (!valid[i]) continue;
+          const int x = bx + (i & 3), y = by + (i >> 2);
+          const RayHit hit = LaneHit(rh, i);
+          if (hit.instance >= 0) {
+            out.depth.at(x, y) = hit.t;
+            out.instance.at(x, y) = hit.instance;
+          }
+          if (!opt.rgb && !opt.normals) continue;
+          const Eigen::Vector3f dir(rh.ray.dir_x[i], rh.ray.dir_y[i], rh.ray.dir_z[i]);
+          if (opt.normals && hit.instance >= 0) {
+            const Eigen::Vector3f n =
+                cam_from_world_r * Interpolate(scene.impl(), hit, wc.origin, dir).shading_normal;
+            for (int k = 0; k < 3; ++k) out.normals.at(x, y, k) = n[k];
+          }
+          if (!opt.rgb) continue;
+          if (S == 1) {
+            StoreRgb(out.rgb, x, y,
+                     hit.instance >= 0 ? Shade(scene, hit, wc.origin, dir, opt)
+                                       : Background(opt, camera, x, y));
+            continue;
+          }
+          Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+          for (int sy = 0; sy < S; ++sy) {
+            for (int sx = 0; sx < S; ++sx) {
+              const double u = x + (sx + 0.5) / S - 0.5, v = y + (sy + 0.5) / S - 0.5;
+              const Eigen::Vector3f d = wc.Direction(u, v);
+              const RayHit h = scene.Intersect(wc.origin, d);
+              sum += h.instance >= 0 ? Shade(scene, h, wc.origin, d, opt)
+                                     : Background(opt, camera, u, v);
+            }
+          }
+          StoreRgb(out.rgb, x, y, sum / float(S * S));
+        }
+      }
+    }
+  });
+  embree::CheckDevice(scene.impl().library->device.get(), "rendering a frame");
+  return out;
+}
+
+Silhouette RenderSilhouette(const RayScene& scene, const PinholeCamera& camera,
+                            const Rigid3& cam_from_world, int threads) {
+  camera.Check();
+  const int W = camera.width, H = camera.height;
+  // Canvas bounds [x_lo, x_hi) x [y_lo, y_hi), shrunk to the projected bbox of the vertices
+  // when the whole object is in front of the camera.
+  int x_lo = -W, x_hi = 2 * W, y_lo = -H, y_hi = 2 * H;
+  {
+    const auto& s = scene.impl();
+    double u_min = INFINITY, u_max = -INFINITY, v_min = INFINITY, v_max = -INFINITY;
+    bool in_front = true;
+    for (size_t i = 0; i < s.instances.size() && in_front; ++i) {
+      if (!s.enabled.empty() && !s.enabled[i]) continue;
+      const Rigid3 cam_from_model = cam_from_world * s.instances[i].world_from_model;
+      for (const auto& vtx : s.library->meshes[s.instances[i].mesh].vertices) {
+        const Eigen::Vector3d p = cam_from_model * vtx.cast<double>();
+        if (p.z() <= 1e-6) {
+          in_front = false;
+          break;
+        }
+        const Eigen::Vector2d uv = camera.Project(p);
+        u_min = std::min(u_min, uv.x());
+        u_max = std::max(u_max, uv.x());
+        v_min = std::min(v_min, uv.y());
+        v_max = std::max(v_max, uv.y());
+      }
+    }
+    if (in_front) {
+      x_lo = std::max(x_lo, static_cast<int>(std::floor(u_min)) - 1);
+      x_hi = std::min(x_hi, static_cast<int>(std::ceil(u_max)) + 2);
+      y_lo = std::max(y_lo, static_cast<int>(std::floor(v_min)) - 1);
+      y_hi = std::min(y_hi, static_cast<int>(std::ceil(v_max)) + 2);
+    }
+  }
+  Silhouette out;
+  out.mask = Image8(W, H, 1, 0);
+  if (x_lo >= x_hi || y_lo >= y_hi) return out;
+  const WorldCamera wc(camera, cam_from_world);
+  const RTCScene rtc_scene = scene.impl().scene.get();
+  const int tiles_x = (x_hi - x_lo + kTile - 1) / kTile, tiles_y = (y_hi - y_lo + kTile - 1) / kTile;
+  struct TileStats {
+    long long count = 0;
+    int min_x = std::numeric_limits<int>::max(), min_y = std::numeric_limits<int>::max();
+    int max_x = std::numeric_limits<int>::min(), max_y = std::numeric_limits<int>::min();
+  };
+  std::vector<TileStats> stats(tiles_x * tiles_y);
+  ParallelFor(tiles_x * tiles_y, threads, [&](int tile) {
+    const int tx = x_lo + (tile % tiles_x) * kTile, ty = y_lo + (tile / tiles_x) * kTile;
+    const int x_end = std::min(tx + kTile, x_hi), y_end = std::min(ty + kTile, y_hi);
+    alignas(64) RTCRayHit16 rh;
+    alignas(64) int valid[16];
+    TileStats& st = stats[tile];
+    for (int by = ty; by < y_end; by += 4) {
+      for (int bx = tx; bx < x_end; bx += 4) {
+        TraceBlock(rtc_scene, wc, bx, by, x_end, y_end, rh, valid);
+        for (int i = 0; i < 16; ++i) {
+          if (!valid[i] || rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) continue;
+          const int x = bx + (i & 3), y = by + (i >> 2);
+          ++st.count;
+          st.min_x = std::min(st.min_x, x);
+          st.max_x = std::max(st.max_x, x);
+          st.min_y = std::min(st.min_y, y);
+          st.max_y = std::max(st.max_y, y);
+          if (x >= 0 && x < W && y >= 0 && y < H) out.mask.at(x, y) = 1;
+        }
+      }
+    }
+  });
+  out.min_x = out.min_y = std::numeric_limits<int>::max();
+  out.max_x = out.max_y = std::numeric_limits<int>::min();
+  for (const auto& st : stats) {
+    out.count_all += st.count;
+    out.min_x = std::min(out.min_x, st.min_x);
+    out.min_y = std::min(out.min_y, st.min_y);
+    out.max_x = std::max(out.max_x, st.max_x);
+    out.max_y = std::max(out.max_y, st.max_y);
+  }
+  if (out.count_all == 0) out.min_x = out.min_y = 0, out.max_x = out.max_y = -1;
+  return out;
+}
+
+}  // namespace gtforge
