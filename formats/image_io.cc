@@ -1,0 +1,215 @@
+#include "formats/image_io.h"
+
+#include <Iex.h>
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfIO.h>
+#include <ImfInputFile.h>
+#include <ImfOutputFile.h>
+
+#include <algorithm>
+#include <cstring>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "formats/atomic_file.h"
+
+namespace gtforge {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+[[noreturn]] void Fail(const fs::path& path, const std::string& why) {
+  throw std::runtime_error(path.string() + ": " + why);
+}
+
+void CheckShape(const fs::path& path, int width, int height, int channels, size_t size) {
+  if (width <= 0 || height <= 0) Fail(path, "cannot write an empty image");
+  if (size != static_cast<size_t>(width) * height * channels) {
+    Fail(path, "image buffer holds " + std::to_string(size) + " values, expected " +
+                   std::to_string(static_cast<size_t>(width) * height * channels));
+  }
+}
+
+// An OpenCV header over `image`'s data converted to BGR(A) order (copied when converted).
+cv::Mat ToBgr(const fs::path& path, const Image8& image, bool allow_alpha) {
+  CheckShape(path, image.width, image.height, image.channels, image.data.size());
+  const int c = image.channels;
+  if (c != 1 && c != 3 && !(allow_alpha && c == 4)) {
+    Fail(path, "cannot write " + std::to_string(c) + "-channel 8-bit image (1 or 3" +
+                   std::string(allow_alpha ? " or 4" : "") + " channels)");
+  }
+  cv::Mat m(image.height, image.width, CV_8UC(c), const_cast<uint8_t*>(image.data.data()));
+  cv::Mat bgr;
+  if (c == 3) cv::cvtColor(m, bgr, cv::COLOR_RGB2BGR);
+  else if (c == 4) cv::cvtColor(m, bgr, cv::COLOR_RGBA2BGRA);
+  else bgr = m;
+  return bgr;
+}
+
+void Encode(const fs::path& path, const char* ext, const cv::Mat& m, const std::vector<int>& params) {
+  std::vector<uchar> buf;
+  bool ok = false;
+  try {
+    ok = cv::imencode(ext, m, buf, params);
+  } catch (const cv::Exception& e) {
+    Fail(path, std::string("encoding failed: ") + e.what());
+  }
+  if (!ok) Fail(path, "encoding failed");
+  WriteFileAtomic(path, std::string_view(reinterpret_cast<const char*>(buf.data()), buf.size()));
+}
+
+cv::Mat Decode(const fs::path& path) {
+  if (!fs::exists(path)) Fail(path, "file not found");
+  const std::string bytes = ReadFileBytes(path);
+  cv::Mat m;
+  try {
+    m = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data())),
+                     cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    Fail(path, std::string("cannot decode image: ") + e.what());
+  }
+  if (m.empty()) Fail(path, "cannot decode image (not a PNG/JPEG or corrupt)");
+  return m;
+}
+
+std::string DepthName(int depth) {
+  switch (depth) {
+    case CV_8U: return "8-bit";
+    case CV_16U: return "16-bit";
+    case CV_32F: return "32-bit float";
+    default: return "depth code " + std::to_string(depth);
+  }
+}
+
+// Whole-file streams for OpenEXR so that writes can go through WriteFileAtomic.
+class MemoryOStream : public Imf::OStream {
+ public:
+  explicit MemoryOStream(const std::string& name) : Imf::OStream(name.c_str()) {}
+  void write(const char c[], int n) override {
+    if (pos_ + n > data_.size()) data_.resize(pos_ + n);
+    std::memcpy(&data_[pos_], c, n);
+    pos_ += n;
+  }
+  uint64_t tellp() override { return pos_; }
+  void seekp(uint64_t pos) override { pos_ = pos; }
+  const std::string& data() const { return data_; }
+
+ private:
+  std::string data_;
+  uint64_t pos_ = 0;
+};
+
+class MemoryIStream : public Imf::IStream {
+ public:
+  MemoryIStream(const std::string& name, std::string data)
+      : Imf::IStream(name.c_str()), data_(std::move(data)) {}
+  bool read(char c[], int n) override {
+    if (pos_ + n > data_.size()) throw Iex::InputExc("unexpected end of file");
+    std::memcpy(c, &data_[pos_], n);
+    pos_ += n;
+    return pos_ < data_.size();
+  }
+  uint64_t tellg() override { return pos_; }
+  void seekg(uint64_t pos) override { pos_ = pos; }
+
+ private:
+  std::string data_;
+  uint64_t pos_ = 0;
+};
+
+}  // namespace
+
+void WritePng(const fs::path& path, const Image8& image, int compression) {
+  Encode(path, ".png", ToBgr(path, image, true), {cv::IMWRITE_PNG_COMPRESSION, compression});
+}
+
+void WritePng16(const fs::path& path, const Image16& image, int compression) {
+  CheckShape(path, image.width, image.height, image.channels, image.data.size());
+  if (image.channels != 1) Fail(path, "16-bit PNG must have 1 channel, got " + std::to_string(image.channels));
+  const cv::Mat m(image.height, image.width, CV_16UC1, const_cast<uint16_t*>(image.data.data()));
+  Encode(path, ".png", m, {cv::IMWRITE_PNG_COMPRESSION, compression});
+}
+
+void WriteJpeg(const fs::path& path, const Image8& image, int quality) {
+  Encode(path, ".jpg", ToBgr(path, image, false), {cv::IMWRITE_JPEG_QUALITY, quality});
+}
+
+Image8 ReadPng8(const fs::path& path) {
+  cv::Mat m = Decode(path);
+  if (m.depth() != CV_8U) Fail(path, "expected an 8-bit image, got " + DepthName(m.depth()));
+  const int c = m.channels();
+  if (c == 3) cv::cvtColor(m, m, cv::COLOR_BGR2RGB);
+  else if (c == 4) cv::cvtColor(m, m, cv::COLOR_BGRA2RGBA);
+  else if (c != 1) Fail(path, "unsupported channel count " + std::to_string(c));
+  Image8 out(m.cols, m.rows, c);
+  for (int y = 0; y < m.rows; ++y) {
+    std::memcpy(&out.data[static_cast<size_t>(y) * m.cols * c], m.ptr<uint8_t>(y), static_cast<size_t>(m.cols) * c);
+  }
+  return out;
+}
+
+Image16 ReadPng16(const fs::path& path) {
+  const cv::Mat m = Decode(path);
+  if (m.depth() != CV_16U) Fail(path, "expected a 16-bit image, got " + DepthName(m.depth()));
+  if (m.channels() != 1) Fail(path, "expected 1 channel, got " + std::to_string(m.channels()));
+  Image16 out(m.cols, m.rows, 1);
+  for (int y = 0; y < m.rows; ++y) {
+    std::memcpy(&out.data[static_cast<size_t>(y) * m.cols], m.ptr<uint16_t>(y), sizeof(uint16_t) * m.cols);
+  }
+  return out;
+}
+
+void WriteExrDepth(const fs::path& path, const ImageF& depth) {
+  CheckShape(path, depth.width, depth.height, depth.channels, depth.data.size());
+  if (depth.channels != 1) Fail(path, "EXR depth must have 1 channel, got " + std::to_string(depth.channels));
+  MemoryOStream out(path.string());
+  try {
+    Imf::Header header(depth.width, depth.height);
+    header.compression() = Imf::ZIP_COMPRESSION;
+    header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
+    Imf::FrameBuffer fb;
+    fb.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(const_cast<float*>(depth.data.data())),
+                              sizeof(float), sizeof(float) * depth.width));
+    Imf::OutputFile file(out, header, 1);
+    file.setFrameBuffer(fb);
+    file.writePixels(depth.height);
+  } catch (const std::exception& e) {
+    Fail(path, std::string("EXR encoding failed: ") + e.what());
+  }
+  WriteFileAtomic(path, out.data());
+}
+
+ImageF ReadExrDepth(const fs::path& path) {
+  if (!fs::exists(path)) Fail(path, "file not found");
+  MemoryIStream in(path.string(), ReadFileBytes(path));
+  try {
+    Imf::InputFile file(in, 1);
+    const Imath::Box2i dw = file.header().dataWindow();
+    if (!file.header().channels().findChannel("Z")) Fail(path, "EXR has no channel \"Z\"");
+    const int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
+    ImageF out(w, h, 1);
+    // The slice base is offset so that pixel (min.x, min.y) lands at data[0].
+    char* base = reinterpret_cast<char*>(out.data.data()) -
+                 (static_cast<ptrdiff_t>(dw.min.x) + static_cast<ptrdiff_t>(dw.min.y) * w) *
+                     static_cast<ptrdiff_t>(sizeof(float));
+    Imf::FrameBuffer fb;
+    fb.insert("Z", Imf::Slice(Imf::FLOAT, base, sizeof(float), sizeof(float) * w));
+    file.setFrameBuffer(fb);
+    file.readPixels(dw.min.y, dw.max.y);
+    return out;
+  } catch (const std::runtime_error& e) {
+    if (std::string(e.what()).rfind(path.string(), 0) == 0) throw;
+    Fail(path, std::string("cannot read EXR: ") + e.what());
+  } catch (const std::exception& e) {
+    Fail(path, std::string("cannot read EXR: ") + e.what());
+  }
+}
+
+}  // namespace gtforge

@@ -1,0 +1,29 @@
+// Image files: PNG 8/16-bit and JPEG through OpenCV, single-channel float depth through OpenEXR.
+// Memory holds RGB(A) channel order (OpenCV's BGR is converted here). Writers encode in memory
+// and go through WriteFileAtomic; failures throw std::runtime_error naming the path and the cause.
+#pragma once
+
+#include <filesystem>
+
+#include "libdata/image.h"
+
+namespace gtforge {
+
+// 8-bit PNG with 1 (grey), 3 (RGB) or 4 (RGBA) channels; zlib level 0..9 (deterministic output).
+void WritePng(const std::filesystem::path& path, const Image8& image, int compression = 3);
+// 16-bit single-channel PNG (BOP depth).
+void WritePng16(const std::filesystem::path& path, const Image16& image, int compression = 3);
+// 8-bit JPEG with 1 or 3 (RGB) channels; quality 0..100 (bop_toolkit uses 95).
+void WriteJpeg(const std::filesystem::path& path, const Image8& image, int quality = 95);
+
+// Any 8-bit PNG or JPEG as stored: 1, 3 (RGB) or 4 (RGBA) channels; a 16-bit file is an error.
+Image8 ReadPng8(const std::filesystem::path& path);
+// A 16-bit single-channel PNG; other bit depths or channel counts are an error.
+Image16 ReadPng16(const std::filesystem::path& path);
+
+// Single-channel 32-bit float EXR with channel "Z" (ZIP compression, lossless).
+void WriteExrDepth(const std::filesystem::path& path, const ImageF& depth);
+// Reads channel "Z" of an EXR (HALF or FLOAT); a file without "Z" is an error.
+ImageF ReadExrDepth(const std::filesystem::path& path);
+
+}  // namespace gtforge

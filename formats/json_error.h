@@ -1,0 +1,72 @@
+// Reading JSON with clear errors: every failure names the file, the key path inside it and what
+// was expected, e.g. `scene_gt.json: "3"[1].cam_R_m2c: expected 9 numbers, got 12`.
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace gtforge {
+
+// Parses `text`; a syntax error throws std::runtime_error "<source>: JSON syntax error at line L,
+// column C (byte B): <parser message>".
+nlohmann::json ParseJsonText(std::string_view text, const std::string& source);
+
+// Reads and parses a file; a missing file or a syntax error throws std::runtime_error naming it.
+nlohmann::json ParseJsonFile(const std::filesystem::path& path);
+
+// A JSON value together with where it came from (file and key path), with typed getters that throw
+// std::runtime_error "<file>: <path>: expected ..., got ..." on a mismatch. Holds a reference:
+// the json it views must outlive it.
+class JsonRef {
+ public:
+  JsonRef(const nlohmann::json& value, std::string source, std::string path = "")
+      : value_(&value), source_(std::move(source)), path_(std::move(path)) {}
+
+  const nlohmann::json& value() const { return *value_; }
+  const std::string& source() const { return source_; }
+  // "<file>: <path>" (just "<file>" at the root), the prefix of every message.
+  std::string Where() const;
+  // Throws std::runtime_error "<Where()>: <message>".
+  [[noreturn]] void Fail(const std::string& message) const;
+
+  // Object member `key`; throws "missing field" when absent or when this is not an object.
+  JsonRef operator[](const std::string& key) const;
+  // Object member `key`, or nullopt when absent (throws when this is not an object).
+  std::optional<JsonRef> Find(const std::string& key) const;
+  // Array element `i` (throws when out of range or when this is not an array).
+  JsonRef operator[](size_t i) const;
+
+  void ExpectObject() const;
+  size_t ArraySize() const;  // throws unless this is an array
+  // Members of an object in the file's key order (nlohmann keeps them sorted by string).
+  std::vector<std::pair<std::string, JsonRef>> Items() const;
+
+  double Number() const;       // any JSON number
+  int Int() const;             // a JSON integer that fits in int
+  bool Bool() const;
+  std::string String() const;
+  std::vector<double> Numbers(size_t n) const;  // array of exactly n numbers
+  std::vector<int> Ints(size_t n) const;        // array of exactly n integers
+
+ private:
+  std::string TypeName() const;
+  const nlohmann::json* value_;
+  std::string source_;
+  std::string path_;
+};
+
+// A decimal non-negative integer key such as "12"; throws "<where>: key \"x\": expected a
+// non-negative integer (im_id / obj_id)" otherwise. `what` names the key's meaning.
+int ParseIdKey(const JsonRef& object, const std::string& key, const char* what);
+
+// Shortest decimal text that parses back to exactly `v`, as Python's repr() and nlohmann write it:
+// "1.0", "0.1", "1e-05", "-0.0". Throws std::invalid_argument for NaN and infinities.
+std::string FormatDouble(double v);
+
+}  // namespace gtforge
