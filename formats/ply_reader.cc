@@ -1,0 +1,229 @@
+#include "formats/ply_reader.h"
+
+#include <cstring>
+#include <sstream>
+#include <stdexcept>
+
+#include "formats/atomic_file.h"
+
+namespace gtforge {
+
+namespace {
+
+enum class PlyFormat { kAscii, kBinaryLe, kBinaryBe };
+
+struct PropertyDecl {
+  std::string name, type, count_type;  // count_type non-empty for lists
+};
+struct ElementDecl {
+  std::string name;
+  size_t count = 0;
+  std::vector<PropertyDecl> props;
+};
+
+int TypeSize(const std::string& t) {
+  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+  if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" || t == "float32") return 4;
+  if (t == "double" || t == "float64") return 8;
+  return 0;
+}
+
+// Reads one binary value of PLY type `t` at `p` (native little endian unless `swap`).
+double ReadBinary(const char* p, const std::string& t, bool swap) {
+  char b[8];
+  const int n = TypeSize(t);
+  std::memcpy(b, p, n);
+  if (swap) std::reverse(b, b + n);
+  if (t == "char" || t == "int8") return static_cast<int8_t>(b[0]);
+  if (t == "uchar" || t == "uint8") return static_cast<uint8_t>(b[0]);
+  if (t == "short" || t == "int16") { int16_t v; std::memcpy(&v, b, 2); return v; }
+  if (t == "ushort" || t == "uint16") { uint16_t v; std::memcpy(&v, b, 2); return v; }
+  if (t == "int" || t == "int32") { int32_t v; std::memcpy(&v, b, 4); return v; }
+  if (t == "uint" || t == "uint32") { uint32_t v; std::memcpy(&v, b, 4); return v; }
+  if (t == "float" || t == "float32") { float v; std::memcpy(&v, b, 4); return v; }
+  double v;
+  std::memcpy(&v, b, 8);
+  return v;
+}
+
+}  // namespace
+
+const PlyData::Element* PlyData::Find(const std::string& name) const {
+  for (const auto& e : elements)
+    if (e.name == name) return &e;
+  return nullptr;
+}
+
+PlyData ReadPlyData(const std::filesystem::path& path) {
+  const std::string who = path.string();
+  const std::string bytes = ReadFileBytes(path);
+  const size_t end = bytes.find("end_header");
+  if (bytes.compare(0, 3, "ply") != 0 || end == std::string::npos)
+    throw std::runtime_error(who + ": not a PLY file (no 'ply' magic or no end_header)");
+  size_t data = bytes.find('\n', end);
+  if (data == std::string::npos) throw std::runtime_error(who + ": truncated after end_header");
+  ++data;
+  std::istringstream header(bytes.substr(0, end));
+  PlyData out;
+  PlyFormat format = PlyFormat::kAscii;
+  bool has_format = false;
+  std::vector<ElementDecl> decls;
+  std::string line;
+  int line_no = 0;
+  while (std::getline(header, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream ls(line);
+    std::string word;
+    ls >> word;
+    const std::string where = who + ":" + std::to_string(line_no) + ": ";
+    if (word == "format") {
+      std::string f;
+      ls >> f;
+      if (f == "ascii") format = PlyFormat::kAscii;
+      else if (f == "binary_little_endian") format = PlyFormat::kBinaryLe;
+      else if (f == "binary_big_endian") format = PlyFormat::kBinaryBe;
+      else throw std::runtime_error(where + "unknown PLY format '" + f + "'");
+      has_format = true;
+    } else if (word == "comment" || word == "obj_info") {
+      std::string rest;
+      std::getline(ls, rest);
+      out.comments.push_back(rest.empty() ? rest : rest.substr(1));
+    } else if (word == "element") {
+      ElementDecl e;
+      long long count = -1;
+      ls >> e.name >> count;
+      if (e.name.empty() || count < 0) throw std::runtime_error(where + "expected 'element <name> <count>'");
+      e.count = static_cast<size_t>(count);
+      decls.push_back(e);
+    } else if (word == "property") {
+      if (decls.empty()) throw std::runtime_error(where + "property before any element");
+      PropertyDecl p;
+      ls >> p.type;
+      if (p.type == "list") ls >> p.count_type >> p.type;
+      ls >> p.name;
+      if (p.name.empty() || TypeSize(p.type) == 0 || (!p.count_type.empty() && TypeSize(p.count_type) == 0))
+        throw std::runtime_error(where + "bad property declaration '" + line + "'");
+      decls.back().props.push_back(p);
+    } else if (!word.empty() && word != "ply") {
+      throw std::runtime_error(where + "unexpected header line '" + line + "'");
+    }
+  }
+  if (!has_format) throw std::runtime_error(who + ": PLY header has no format line");
+
+  const bool swap = format == PlyFormat::kBinaryBe;
+  size_t pos = data;
+  std::istringstream ascii(format == PlyFormat::kAscii ? bytes.substr(data) : std::string());
+  for (const ElementDecl& d : decls) {
+    PlyData::Element e;
+    e.name = d.name;
+    e.count = d.count;
+    for (const auto& p : d.props) {
+      if (p.count_type.empty()) e.scalars[p.name].reserve(d.count);
+      else e.list_offsets[p.name].push_back(0);
+    }
+    for (size_t row = 0; row < d.count; ++row) {
+      for (const auto& p : d.props) {
+        auto next = [&](const std::string& type) -> double {
+          if (format == PlyFormat::kAscii) {
+            std::string tok;
+            if (!(ascii >> tok))
+              throw std::runtime_error(who + ": truncated: element '" + d.name + "' row " + std::to_string(row) + " of " + std::to_string(d.count));
+            try {
+              return std::stod(tok);
+            } catch (const std::exception&) {
+              if (tok == "nan" || tok == "NaN" || tok == "-nan") return NAN;
+              if (tok == "inf" || tok == "-inf") return tok[0] == '-' ? -INFINITY : INFINITY;
+              throw std::runtime_error(who + ": element '" + d.name + "' row " + std::to_string(row) + ": '" + tok + "' is not a number");
+            }
+          }
+          const int n = TypeSize(type);
+          if (pos + n > bytes.size())
+            throw std::runtime_error(who + ": truncated: element '" + d.name + "' row " + std::to_string(row) + " of " + std::to_string(d.count));
+          const double v = ReadBinary(bytes.data() + pos, type, swap);
+          pos += n;
+          return v;
+        };
+        if (p.count_type.empty()) {
+          e.scalars[p.name].push_back(next(p.type));
+        } else {
+          const double n = next(p.count_type);
+          if (!(n >= 0 && n < 1e6)) throw std::runtime_error(who + ": element '" + d.name + "' row " + std::to_string(row) + ": bad list length");
+          auto& values = e.lists[p.name];
+          for (int k = 0; k < static_cast<int>(n); ++k) values.push_back(static_cast<long long>(next(p.type)));
+          e.list_offsets[p.name].push_back(values.size());
+        }
+      }
+    }
+    out.elements.push_back(std::move(e));
+  }
+  return out;
+}
+
+namespace mesh_io {
+
+std::vector<MeshPart> ReadPlyParts(const std::filesystem::path& path, std::vector<std::string>& warnings) {
+  const std::string who = path.string();
+  const PlyData ply = ReadPlyData(path);
+  const PlyData::Element* v = ply.Find("vertex");
+  if (!v || !v->scalars.count("x") || !v->scalars.count("y") || !v->scalars.count("z"))
+    throw std::runtime_error(who + ": no vertex element with x, y, z");
+  MeshPart part;
+  const auto &x = v->scalars.at("x"), &y = v->scalars.at("y"), &z = v->scalars.at("z");
+  for (size_t i = 0; i < v->count; ++i) part.vertices.emplace_back(float(x[i]), float(y[i]), float(z[i]));
+  for (const char* prefix : {"", "diffuse_"}) {
+    const std::string r = std::string(prefix) + "red", g = std::string(prefix) + "green", b = std::string(prefix) + "blue";
+    if (!part.colors.empty() || !v->scalars.count(r) || !v->scalars.count(g) || !v->scalars.count(b)) continue;
+    double peak = 0;
+    for (const auto& c : {r, g, b})
+      for (double val : v->scalars.at(c)) peak = std::max(peak, val);
+    const float s = peak > 1.0 ? 1.f / 255.f : 1.f;  // uchar colours, or floats in [0, 1]
+    for (size_t i = 0; i < v->count; ++i)
+      part.colors.emplace_back(s * float(v->scalars.at(r)[i]), s * float(v->scalars.at(g)[i]), s * float(v->scalars.at(b)[i]));
+  }
+  for (const auto& [u, w] : {std::pair<const char*, const char*>{"texture_u", "texture_v"}, {"s", "t"}, {"u", "v"}}) {
+    if (!part.uvs.empty() || !v->scalars.count(u) || !v->scalars.count(w)) continue;
+    for (size_t i = 0; i < v->count; ++i)
+      part.uvs.emplace_back(float(v->scalars.at(u)[i]), 1.f - float(v->scalars.at(w)[i]));
+  }
+  const PlyData::Element* f = ply.Find("face");
+  if (f) {
+    const char* key = f->lists.count("vertex_indices") ? "vertex_indices" : f->lists.count("vertex_index") ? "vertex_index" : nullptr;
+    if (!key) throw std::runtime_error(who + ": face element has no vertex_indices list");
+    const auto& idx = f->lists.at(key);
+    const auto& off = f->list_offsets.at(key);
+    for (size_t row = 0; row < f->count; ++row) {
+      for (size_t k = off[row] + 2; k < off[row + 1]; ++k) {
+        const Eigen::Vector3i tri(int(idx[off[row]]), int(idx[k - 1]), int(idx[k]));
+        for (int c = 0; c < 3; ++c) {
+          if (tri[c] < 0 || tri[c] >= static_cast<int>(v->count))
+            throw std::runtime_error(who + ": face " + std::to_string(row) + " indexes vertex " + std::to_string(tri[c]) + " of " + std::to_string(v->count));
+        }
+        part.faces.push_back(tri);
+      }
+    }
+  }
+  for (const std::string& c : ply.comments) {
+    if (c.rfind("TextureFile ", 0) != 0) continue;
+    const std::filesystem::path tex = path.parent_path() / c.substr(12);
+    std::string bytes;
+    try {
+      bytes = ReadFileBytes(tex);
+    } catch (const std::exception&) {
+      warnings.push_back("texture " + tex.string() + " not found");
+      break;
+    }
+    auto img = std::make_shared<Image8>(DecodeImageRgb(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()));
+    if (img->empty()) warnings.push_back("texture " + tex.string() + " cannot be decoded");
+    else {
+      part.texture = img;
+      part.texture_key = tex.string();
+    }
+    break;
+  }
+  return {part};
+}
+
+}  // namespace mesh_io
+}  // namespace gtforge

@@ -1,0 +1,318 @@
+#include "tools/dataset_generator.h"
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "annotate/camera_views.h"
+#include "annotate/gt_info.h"
+#include "annotate/model_info.h"
+#include "annotate/placement.h"
+#include "formats/atomic_file.h"
+#include "formats/bop_io.h"
+#include "formats/dataset_paths.h"
+#include "formats/image_io.h"
+#include "formats/mesh_io.h"
+#include "formats/ply_writer.h"
+#include "formats/sixd_io.h"
+#include "libdata/parallel.h"
+#include "libdata/random.h"
+#include "tools/progress.h"
+
+namespace gtforge {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr char kPartialDir[] = ".gtforge_partial";
+constexpr uint64_t kPlacementStream = 0x91ACE, kCameraStream = 0xCA3E7A, kFrameStream = 0xF7A3E;
+
+Image8 ToRgb(const Image8& img) {
+  if (img.channels == 3) return img;
+  Image8 rgb(img.width, img.height, 3);
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x)
+      for (int k = 0; k < 3; ++k) rgb.at(x, y, k) = img.at(x, y, img.channels == 1 ? 0 : k);
+  return rgb;
+}
+
+Image8 Scaled255(const Image8& mask) {
+  Image8 out = mask;
+  for (auto& v : out.data) v = v ? 255 : 0;
+  return out;
+}
+
+// Depth PNG: value = round(z_mm / depth_scale); depths beyond uint16 become 0 (no depth).
+Image16 DepthPng(const ImageF& depth_m, double depth_scale) {
+  Image16 out(depth_m.width, depth_m.height, 1, 0);
+  for (size_t i = 0; i < depth_m.data.size(); ++i) {
+    const double v = std::round(depth_m.data[i] * 1000.0 / depth_scale);
+    out.data[i] = (v > 0 && v <= 65535) ? static_cast<uint16_t>(v) : 0;
+  }
+  return out;
+}
+
+// Camera-frame normals as an 8-bit RGB PNG: channel = round((n + 1) / 2 * 255), 0 = no hit.
+Image8 NormalPng(const ImageF& n) {
+  Image8 out(n.width, n.height, 3, 0);
+  for (size_t i = 0; i < n.data.size(); i += 3) {
+    if (n.data[i] == 0 && n.data[i + 1] == 0 && n.data[i + 2] == 0) continue;
+    for (int k = 0; k < 3; ++k)
+      out.data[i + k] = static_cast<uint8_t>(std::lround((n.data[i + k] + 1) * 0.5 * 255));
+  }
+  return out;
+}
+
+nlohmann::json GtInfoRecord(const std::vector<GtInfo>& infos) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const GtInfo& g : infos) {
+    j.push_back({{"bbox_obj", g.bbox_obj}, {"bbox_visib", g.bbox_visib},
+                 {"px_count_all", g.px_count_all}, {"px_count_valid", g.px_count_valid},
+                 {"px_count_visib", g.px_count_visib}, {"visib_fract", g.visib_fract}});
+  }
+  return j;
+}
+
+std::vector<GtInfo> ReadGtInfoRecord(const fs::path& path) {
+  const nlohmann::json j = nlohmann::json::parse(ReadFileBytes(path));
+  std::vector<GtInfo> out;
+  for (const auto& e : j) {
+    GtInfo g;
+    g.bbox_obj = e.at("bbox_obj").get<std::array<int, 4>>();
+    g.bbox_visib = e.at("bbox_visib").get<std::array<int, 4>>();
+    g.px_count_all = e.at("px_count_all").get<int>();
+    g.px_count_valid = e.at("px_count_valid").get<int>();
+    g.px_count_visib = e.at("px_count_visib").get<int>();
+    g.visib_fract = e.at("visib_fract").get<double>();
+    out.push_back(g);
+  }
+  return out;
+}
+
+// A fingerprint of everything that determines the output, so --resume refuses a changed job.
+std::string RunFingerprint(const SceneSpec& spec, const GeneratorOptions& o) {
+  std::string s = ReadFileBytes(spec.source);
+  s += "|layout=" + std::to_string(static_cast<int>(o.layout)) + "|rgb=" + o.rgb_format;
+  return std::to_string(std::hash<std::string>{}(s));
+}
+
+bool HasEntries(const fs::path& dir) {
+  return fs::exists(dir) && fs::directory_iterator(dir) != fs::directory_iterator();
+}
+
+// Checks the output folder against --resume / --overwrite before anything is written.
+void PrepareOutput(const SceneSpec& spec, const GeneratorOptions& o) {
+  const fs::path partial = o.output / kPartialDir;
+  const fs::path fingerprint_file = partial / "run.txt";
+  if (o.resume) {
+    if (!fs::exists(fingerprint_file)) {
+      if (!HasEntries(o.output)) return;  // nothing to resume: a fresh run
+      throw std::runtime_error(o.output.string() + ": --resume: no interrupted gtforge run here (" +
+                               fingerprint_file.string() + " is missing); the dataset is complete "
+                               "or was not written by gtforge render");
+    }
+    if (ReadFileBytes(fingerprint_file) != RunFingerprint(spec, o)) {
+      throw std::runtime_error(o.output.string() + ": --resume: the spec or layout changed since "
+                               "the interrupted run; use --overwrite to start again");
+    }
+    return;
+  }
+  if (!HasEntries(o.output)) return;
+  if (!o.overwrite) {
+    throw std::runtime_error(o.output.string() +
+                             ": output folder is not empty (use --overwrite to replace a dataset, "
+                             "--resume to continue an interrupted run)");
+  }
+  const bool ours = fs::exists(o.output / "camera.json") || fs::exists(o.output / "camera.yml") ||
+                    fs::exists(partial);
+  if (!ours) {
+    throw std::runtime_error(o.output.string() + ": --overwrite refuses a folder that holds no "
+                             "gtforge dataset (no camera.json, camera.yml or " + kPartialDir + ")");
+  }
+  fs::remove_all(o.output);
+}
+
+}  // namespace
+
+DatasetGenerator::DatasetGenerator(SceneSpec spec) : spec_(std::move(spec)), library_({}) {
+  std::map<int, size_t> model_index;
+  for (size_t i = 0; i < spec_.models.size(); ++i) {
+    const ModelSpec& m = spec_.models[i];
+    if (!model_index.emplace(m.obj_id, i).second)
+      throw std::runtime_error(spec_.source + ": models: duplicate obj_id " + std::to_string(m.obj_id));
+    const TriangleMesh mesh = LoadMesh(m.path, m.scale);
+    // Explicit poses refer to the file's frame: move them onto the centred model.
+    for (ObjectPose& o : spec_.objects) {
+      if (o.obj_id == m.obj_id) o.world_from_model = o.world_from_model * CentringOffset(mesh);
+    }
+    models_.push_back(Centred(mesh));
+  }
+  for (const DistractorSpec& d : spec_.distractors) distractors_.push_back(LoadMesh(d.path, d.scale));
+  for (const std::string& path : spec_.background.images) backgrounds_.push_back(ToRgb(ReadPng8(path)));
+  std::vector<TriangleMesh> all = models_;
+  all.insert(all.end(), distractors_.begin(), distractors_.end());
+  TriangleMesh plane = MakePlane(static_cast<float>(spec_.support.size.x()),
+                                 static_cast<float>(spec_.support.size.y()));
+  plane.name = spec_.source + ": support plane";
+  plane.base_color = spec_.support.color;
+  if (!spec_.support.texture.empty()) plane.texture = ToRgb(ReadPng8(spec_.support.texture));
+  all.push_back(std::move(plane));
+  library_ = MeshLibrary(std::move(all));
+}
+
+ScenePlan DatasetGenerator::PlanScene(int scene_id) const {
+  ScenePlan plan;
+  plan.scene_id = scene_id;
+  std::vector<const TriangleMesh*> models, distractors;
+  for (const auto& m : models_) models.push_back(&m);
+  for (const auto& d : distractors_) distractors.push_back(&d);
+  Random placement_rng = Random::For({spec_.seed, static_cast<uint64_t>(scene_id), kPlacementStream});
+  const std::vector<SceneObject> objects = PlaceScene(spec_, models, distractors, placement_rng);
+  std::map<int, int> mesh_of_obj;
+  for (size_t i = 0; i < spec_.models.size(); ++i) mesh_of_obj[spec_.models[i].obj_id] = static_cast<int>(i);
+  for (const SceneObject& o : objects) {
+    const int mesh = o.obj_id > 0 ? mesh_of_obj.at(o.obj_id)
+                                  : static_cast<int>(models_.size()) + o.distractor;
+    if (o.obj_id > 0) {
+      plan.annotated.push_back(static_cast<int>(plan.instances.size()));
+      plan.obj_ids.push_back(o.obj_id);
+    }
+    plan.instances.push_back({mesh, o.world_from_model});
+  }
+  if (spec_.has_support && spec_.support.visible)
+    plan.instances.push_back({library_.size() - 1, Rigid3()});
+  Random camera_rng = Random::For({spec_.seed, static_cast<uint64_t>(scene_id), kCameraStream});
+  plan.cam_from_world = CameraViews(spec_.cameras, spec_.frames_per_scene, camera_rng);
+  return plan;
+}
+
+RenderOptions DatasetGenerator::FrameRenderOptions(int scene_id, int im_id, int threads) const {
+  RenderOptions o;
+  o.threads = threads;
+  o.rgb = true;
+  o.normals = spec_.render.normals;
+  o.supersample = spec_.render.supersample;
+  for (const LightSpec& l : spec_.lights) o.lights.push_back({l.position, l.intensity});
+  o.ambient = spec_.ambient;
+  o.background = spec_.background.color;
+  if (!backgrounds_.empty()) {
+    Random rng = Random::For({spec_.seed, static_cast<uint64_t>(scene_id),
+                              static_cast<uint64_t>(im_id), kFrameStream});
+    o.background_image = &backgrounds_[rng.Below(backgrounds_.size())];
+  }
+  return o;
+}
+
+RenderedFrame DatasetGenerator::Render(const ScenePlan& plan, const RayScene& scene, int im_id,
+                                       int threads) const {
+  RenderedFrame f;
+  const Rigid3& cam_from_world = plan.cam_from_world.at(im_id);
+  f.buffers = RenderFrame(scene, spec_.camera, cam_from_world,
+                          FrameRenderOptions(plan.scene_id, im_id, threads));
+  f.camera.K = spec_.camera.K();
+  f.camera.depth_scale = spec_.depth_scale;
+  f.camera.cam_from_world = cam_from_world;
+  for (size_t g = 0; g < plan.annotated.size(); ++g) {
+    const int inst = plan.annotated[g];
+    f.gt.push_back({plan.obj_ids[g], cam_from_world * plan.instances[inst].world_from_model});
+    Silhouette full = RenderSilhouette(scene.Only(inst), spec_.camera, cam_from_world, threads);
+    Image8 visible = VisibleMask(f.buffers.instance, inst);
+    f.gt_info.push_back(ComputeGtInfo(full, visible, f.buffers.depth));
+    f.masks.push_back(std::move(full.mask));
+    f.masks_visib.push_back(std::move(visible));
+  }
+  return f;
+}
+
+GenerationSummary DatasetGenerator::Run(const GeneratorOptions& o) const {
+  const auto start = std::chrono::steady_clock::now();
+  if (o.rgb_format != "png" && o.rgb_format != "jpg")
+    throw std::invalid_argument("--rgb-format: expected png or jpg, got " + o.rgb_format);
+  // Every scene is planned before anything is written, so a spec that cannot be placed fails
+  // without output.
+  std::vector<ScenePlan> plans;
+  for (int s = 0; s < spec_.num_scenes; ++s) plans.push_back(PlanScene(s));
+  PrepareOutput(spec_, o);
+
+  const DatasetPaths paths(o.output, o.layout);
+  const fs::path partial = o.output / kPartialDir;
+  WriteFileAtomic(partial / "run.txt", RunFingerprint(spec_, o));
+  GenerationSummary summary;
+  Progress progress("render", static_cast<long long>(spec_.num_scenes) * spec_.frames_per_scene, o.quiet);
+  std::vector<TestTarget> targets;
+  for (const ScenePlan& plan : plans) {
+    const RayScene scene(library_, plan.instances);
+    summary.triangles = std::max(summary.triangles, scene.triangle_count());
+    BopScene bop;
+    bop.scene_id = plan.scene_id;
+    const fs::path scene_dir = paths.SceneDir(spec_.split, plan.scene_id);
+    for (int im = 0; im < spec_.frames_per_scene; ++im) {
+      const fs::path record = partial / spec_.split / std::to_string(plan.scene_id) / (std::to_string(im) + ".json");
+      const Rigid3& cam_from_world = plan.cam_from_world[im];
+      FrameCamera cam{spec_.camera.K(), spec_.depth_scale, cam_from_world};
+      std::vector<GtPose> gt;
+      for (size_t g = 0; g < plan.annotated.size(); ++g)
+        gt.push_back({plan.obj_ids[g], cam_from_world * plan.instances[plan.annotated[g]].world_from_model});
+      std::vector<GtInfo> gt_info;
+      if (o.resume && fs::exists(record)) {
+        gt_info = ReadGtInfoRecord(record);
+        ++summary.frames_resumed;
+      } else {
+        const RenderedFrame f = Render(plan, scene, im, o.threads);
+        std::vector<std::function<void()>> writes;
+        writes.push_back([&] {
+          const fs::path p = paths.RgbPath(scene_dir, im, o.rgb_format);
+          if (o.rgb_format == "jpg") WriteJpeg(p, f.buffers.rgb, 95);
+          else WritePng(p, f.buffers.rgb, 1);
+        });
+        writes.push_back([&] { WritePng16(paths.DepthPath(scene_dir, im), DepthPng(f.buffers.depth, spec_.depth_scale), 1); });
+        if (spec_.render.depth_exr)
+          writes.push_back([&] { WriteExrDepth(scene_dir / "depth_exr" / (paths.ImageStem(im) + ".exr"), f.buffers.depth); });
+        if (spec_.render.normals)
+          writes.push_back([&] { WritePng(scene_dir / "normal" / (paths.ImageStem(im) + ".png"), NormalPng(f.buffers.normals), 1); });
+        for (size_t g = 0; g < f.masks.size(); ++g) {
+          writes.push_back([&, g] { WritePng(paths.MaskPath(scene_dir, im, static_cast<int>(g)), Scaled255(f.masks[g]), 1); });
+          writes.push_back([&, g] { WritePng(paths.MaskVisibPath(scene_dir, im, static_cast<int>(g)), Scaled255(f.masks_visib[g]), 1); });
+        }
+        ParallelFor(static_cast<int>(writes.size()), o.threads, [&](int i) { writes[i](); });
+        gt_info = f.gt_info;
+        WriteFileAtomic(record, GtInfoRecord(gt_info).dump());
+      }
+      std::map<int, int> visible_per_obj;
+      for (size_t g = 0; g < gt.size(); ++g) {
+        if (gt_info[g].visib_fract >= 0.1) ++visible_per_obj[gt[g].obj_id];
+      }
+      for (const auto& [obj_id, count] : visible_per_obj) targets.push_back({plan.scene_id, im, obj_id, count});
+      summary.annotations += static_cast<int>(gt.size());
+      bop.camera[im] = cam;
+      bop.gt[im] = std::move(gt);
+      bop.gt_info[im] = std::move(gt_info);
+      ++summary.frames;
+      progress.Advance();
+      if (o.stop_after_frames >= 0 && summary.frames - summary.frames_resumed >= o.stop_after_frames) {
+        std::fflush(nullptr);
+        std::_Exit(75);
+      }
+    }
+    WriteSceneFiles(paths, scene_dir, bop);
+    ++summary.scenes;
+  }
+  progress.Finish();
+  std::map<int, ModelInfo> infos;
+  for (size_t i = 0; i < models_.size(); ++i) {
+    const int obj_id = spec_.models[i].obj_id;
+    infos[obj_id] = ComputeModelInfo(models_[i]);
+    WritePly(paths.ModelPath(obj_id), models_[i], 1000.0);
+  }
+  WriteDatasetFiles(paths, BopCamera{spec_.camera, spec_.depth_scale}, infos, targets);
+  fs::remove_all(partial);
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace gtforge

@@ -1,0 +1,80 @@
+// `gtforge render`: a scene spec in, a complete BOP (or SIXD 2017) dataset out.
+//
+// Models are re-centred at their 3D bbox centre (BOP requires models/obj_*.ply with the origin
+// there): every pose in scene_gt refers to the centred model, and explicit poses given in the
+// spec for the file's frame are converted (world_from_centred = world_from_file * T(centre)).
+//
+// Outputs are deterministic (byte-identical for any thread count) and atomic: each frame's
+// images are written first, then a small record of its gt_info under .gtforge_partial/; scene
+// JSON files are (re)written when a scene completes, and dataset-wide files plus the removal
+// of .gtforge_partial/ end the run. --resume skips the frames that have a record.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "libdata/bop.h"
+#include "libdata/mesh.h"
+#include "libdata/scene_spec.h"
+#include "render/ray_scene.h"
+#include "render/renderer.h"
+
+namespace gtforge {
+
+struct GeneratorOptions {
+  std::filesystem::path output;
+  DatasetLayout layout = DatasetLayout::kBop;
+  int threads = 1;
+  bool resume = false;     // continue an interrupted run into the same folder
+  bool overwrite = false;  // replace an existing gtforge dataset in `output`
+  bool quiet = false;
+  std::string rgb_format = "png";  // png | jpg
+  int stop_after_frames = -1;      // testing aid: exit(75) after writing this many frames
+};
+
+struct GenerationSummary {
+  int scenes = 0, frames = 0, frames_resumed = 0, annotations = 0;
+  size_t triangles = 0;  // in the largest scene, support plane included
+  double seconds = 0;
+};
+
+// One scene drawn from the spec: its objects and its cameras.
+struct ScenePlan {
+  int scene_id = 0;
+  std::vector<MeshInstance> instances;  // all objects, distractors, then the support plane
+  std::vector<int> annotated;           // instance index of each scene_gt entry (gt_id order)
+  std::vector<int> obj_ids;             // obj_id of each scene_gt entry
+  std::vector<Rigid3> cam_from_world;   // per frame (im_id = index)
+};
+
+struct RenderedFrame {
+  FrameBuffers buffers;
+  FrameCamera camera;
+  std::vector<GtPose> gt;
+  std::vector<GtInfo> gt_info;
+  std::vector<Image8> masks, masks_visib;  // 0/1, one per gt entry
+};
+
+class DatasetGenerator {
+ public:
+  // Loads and checks every input (meshes, textures, background images); throws on bad input.
+  explicit DatasetGenerator(SceneSpec spec);
+  const SceneSpec& spec() const { return spec_; }
+  const MeshLibrary& library() const { return library_; }
+  // Deterministic in (seed, scene_id).
+  ScenePlan PlanScene(int scene_id) const;
+  RenderedFrame Render(const ScenePlan& plan, const RayScene& scene, int im_id, int threads) const;
+  // The whole job.
+  GenerationSummary Run(const GeneratorOptions& options) const;
+
+ private:
+  RenderOptions FrameRenderOptions(int scene_id, int im_id, int threads) const;
+  SceneSpec spec_;
+  std::vector<TriangleMesh> models_;       // centred, parallel to spec_.models
+  std::vector<TriangleMesh> distractors_;  // parallel to spec_.distractors
+  std::vector<Image8> backgrounds_;
+  MeshLibrary library_;                    // models, distractors, support plane
+};
+
+}  // namespace gtforge
