@@ -1,0 +1,130 @@
+#include "formats/mesh_io.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+#include "formats/mesh_io_internal.h"
+#include "formats/ply_reader.h"
+
+namespace gtforge {
+namespace mesh_io {
+
+Image8 DecodeImageRgb(const unsigned char* bytes, size_t size) {
+  Image8 out;
+  if (bytes == nullptr || size == 0) return out;
+  const cv::Mat raw(1, static_cast<int>(size), CV_8U, const_cast<unsigned char*>(bytes));
+  cv::Mat bgr = cv::imdecode(raw, cv::IMREAD_COLOR);  // 8-bit, 3 channels, alpha dropped
+  if (bgr.empty()) return out;
+  cv::Mat rgb;
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  out = Image8(rgb.cols, rgb.rows, 3);
+  for (int y = 0; y < rgb.rows; ++y)
+    std::copy_n(rgb.ptr<uint8_t>(y), static_cast<size_t>(rgb.cols) * 3, &out.at(0, y));
+  return out;
+}
+
+TriangleMesh MergeParts(const std::vector<MeshPart>& parts, std::vector<std::string>& warnings) {
+  TriangleMesh mesh;
+  const MeshPart* textured = nullptr;
+  const MeshPart* with_material = nullptr;
+  bool any_colors = false, diffuse_differs = false;
+  for (const MeshPart& p : parts) {
+    if (p.faces.empty()) continue;
+    if (!textured && p.texture && !p.uvs.empty()) textured = &p;
+    if (!p.colors.empty()) any_colors = true;
+    if (p.has_material) {
+      if (!with_material) with_material = &p;
+      else if (p.diffuse != with_material->diffuse) diffuse_differs = true;
+    }
+  }
+  const bool textured_mesh = textured != nullptr;
+  const bool colored = any_colors || (!textured_mesh && diffuse_differs);
+  if (textured_mesh) {
+    mesh.texture = *textured->texture;
+  }
+  if (with_material) mesh.base_color = with_material->diffuse;
+
+  for (size_t i = 0; i < parts.size(); ++i) {
+    const MeshPart& p = parts[i];
+    if (p.faces.empty()) continue;
+    const int offset = static_cast<int>(mesh.vertices.size());
+    mesh.vertices.insert(mesh.vertices.end(), p.vertices.begin(), p.vertices.end());
+    for (const auto& f : p.faces) mesh.faces.push_back(f + Eigen::Vector3i::Constant(offset));
+    if (colored) {
+      if (!p.colors.empty()) mesh.vertex_colors.insert(mesh.vertex_colors.end(), p.colors.begin(), p.colors.end());
+      else mesh.vertex_colors.resize(mesh.vertices.size(), p.diffuse);
+    }
+    if (textured_mesh) {
+      const bool own = p.texture && !p.uvs.empty();
+      if (own && p.texture_key != textured->texture_key) {
+        warnings.push_back("part " + std::to_string(i) + " uses texture '" + p.texture_key +
+                           "'; only '" + textured->texture_key + "' is kept");
+      }
+      if (!p.uvs.empty()) {
+        mesh.uvs.insert(mesh.uvs.end(), p.uvs.begin(), p.uvs.end());
+      } else {
+        warnings.push_back("part " + std::to_string(i) + " has no texture coordinates; uv (0, 0) used");
+        mesh.uvs.resize(mesh.vertices.size(), Eigen::Vector2f::Zero());
+      }
+    }
+  }
+  return mesh;
+}
+
+}  // namespace mesh_io
+
+namespace {
+
+std::string LowerExtension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+}  // namespace
+
+TriangleMesh LoadMesh(const std::filesystem::path& path, double scale,
+                      std::vector<std::string>* warnings) {
+  const std::string who = path.string();
+  if (!(std::isfinite(scale) && scale > 0))
+    throw std::runtime_error(who + ": scale must be a positive number, got " + std::to_string(scale));
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw std::runtime_error(who + ": file not found");
+  if (!std::filesystem::is_regular_file(path, ec)) throw std::runtime_error(who + ": not a regular file");
+
+  std::vector<std::string> local;
+  std::vector<std::string>& warn = warnings ? *warnings : local;
+  const std::string ext = LowerExtension(path);
+  // PLY has a reader of its own (formats/ply_reader.h: assimp 5.2 misreads large binary PLYs).
+  const std::vector<mesh_io::MeshPart> parts =
+      (ext == ".gltf" || ext == ".glb") ? mesh_io::ReadGltfParts(path, warn)
+      : ext == ".ply"                   ? mesh_io::ReadPlyParts(path, warn)
+                                        : mesh_io::ReadAssimpParts(path, warn);
+  TriangleMesh mesh = mesh_io::MergeParts(parts, warn);
+  mesh.name = who;
+  if (mesh.faces.empty()) throw std::runtime_error(who + ": no triangles in the file (points or lines only?)");
+  for (size_t i = 0; i < mesh.vertices.size(); ++i) {
+    if (!mesh.vertices[i].allFinite())
+      throw std::runtime_error(who + ": vertex " + std::to_string(i) + " is not finite (NaN or Inf)");
+  }
+  if (scale != 1.0) {
+    for (auto& v : mesh.vertices) v = (v.cast<double>() * scale).cast<float>();
+  }
+  try {
+    mesh.Check();
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(e.what());  // Check() names the mesh by `who` already
+  }
+  return mesh;
+}
+
+TriangleMesh LoadMesh(const std::filesystem::path& path, double scale) {
+  return LoadMesh(path, scale, nullptr);
+}
+
+}  // namespace gtforge
