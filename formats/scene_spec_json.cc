@@ -1,0 +1,503 @@
+#include "formats/scene_spec_json.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+namespace gtforge {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+std::string Quote(const std::string& s) { return "\"" + s + "\""; }
+
+// Short rendering of a JSON value for "got ..." in messages.
+std::string Describe(const json& j) {
+  std::string s = j.dump();
+  if (s.size() > 40) s = s.substr(0, 37) + "...";
+  return s;
+}
+
+std::string Num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+// A JSON value with its key path, for messages.
+class Node {
+ public:
+  Node(const json& j, std::string path, const std::string& source)
+      : j_(&j), path_(std::move(path)), source_(&source) {}
+
+  const json& j() const { return *j_; }
+  const std::string& path() const { return path_; }
+
+  [[noreturn]] void Fail(const std::string& what) const {
+    throw std::runtime_error(*source_ + ": " + (path_.empty() ? "" : path_ + ": ") + what);
+  }
+  [[noreturn]] void Expected(const std::string& what) const {
+    Fail("expected " + what + ", got " + Describe(*j_));
+  }
+
+  bool Has(const char* key) const { return j_->contains(key); }
+  Node operator[](const char* key) const {
+    return Node(j_->at(key), path_.empty() ? key : path_ + "." + key, *source_);
+  }
+  Node At(size_t i) const { return Node((*j_)[i], path_ + "[" + std::to_string(i) + "]", *source_); }
+
+  // Checks this is an object whose keys are all in `allowed`; suggests the nearest one.
+  void Object(const std::vector<std::string>& allowed) const {
+    if (!j_->is_object()) Expected("an object");
+    for (const auto& item : j_->items()) {
+      if (std::find(allowed.begin(), allowed.end(), item.key()) != allowed.end()) continue;
+      Node child(item.value(), path_.empty() ? item.key() : path_ + "." + item.key(), *source_);
+      std::string best;
+      int best_d = 1 << 30;
+      for (const auto& a : allowed) {
+        const int d = EditDistance(item.key(), a);
+        if (d < best_d) best_d = d, best = a;
+      }
+      if (!best.empty() && (best_d <= 2 || 2 * best_d <= static_cast<int>(item.key().size())))
+        child.Fail("unknown key (did you mean " + Quote(best) + "?)");
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      child.Fail("unknown key (valid keys: " + list + ")");
+    }
+  }
+  void Require(const char* key) const {
+    if (!Has(key)) Fail("missing required key " + Quote(key));
+  }
+
+  double Double() const {
+    if (!j_->is_number()) Expected("a number");
+    return j_->get<double>();
+  }
+  double Double(double lo, double hi, bool lo_open, bool hi_open) const {
+    const double v = Double();
+    const bool ok = (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+    if (!ok) Fail("must be in " + std::string(lo_open ? "(" : "[") + Num(lo) + ", " + Num(hi) +
+                  (hi_open ? ")" : "]") + ", got " + Num(v));
+    return v;
+  }
+  double Positive() const {
+    const double v = Double();
+    if (!(v > 0)) Fail("must be > 0, got " + Num(v));
+    return v;
+  }
+  double NonNegative() const {
+    const double v = Double();
+    if (!(v >= 0)) Fail("must be >= 0, got " + Num(v));
+    return v;
+  }
+  long long Int() const {
+    if (!j_->is_number_integer()) Expected("an integer");
+    if (j_->is_number_unsigned() && j_->get<uint64_t>() > static_cast<uint64_t>(INT64_MAX))
+      Fail("integer too large");
+    return j_->get<long long>();
+  }
+  int Int(long long lo, long long hi) const {
+    const long long v = Int();
+    if (v < lo || v > hi)
+      Fail("must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+           std::to_string(v));
+    return static_cast<int>(v);
+  }
+  bool Bool() const {
+    if (!j_->is_boolean()) Expected("true or false");
+    return j_->get<bool>();
+  }
+  std::string String() const {
+    if (!j_->is_string()) Expected("a string");
+    return j_->get<std::string>();
+  }
+  size_t Array() const {
+    if (!j_->is_array()) Expected("an array");
+    return j_->size();
+  }
+  std::vector<double> Numbers(size_t n) const {
+    if (!j_->is_array() || j_->size() != n) Expected("an array of " + std::to_string(n) + " numbers");
+    std::vector<double> v(n);
+    for (size_t i = 0; i < n; ++i) v[i] = At(i).Double();
+    return v;
+  }
+  Eigen::Vector2d Vec2() const {
+    const auto v = Numbers(2);
+    return {v[0], v[1]};
+  }
+  Eigen::Vector3d Vec3() const {
+    const auto v = Numbers(3);
+    return {v[0], v[1], v[2]};
+  }
+  Eigen::Vector2d PositiveVec2() const {
+    const Eigen::Vector2d v = Vec2();
+    for (int i = 0; i < 2; ++i) At(i).Positive();
+    return v;
+  }
+  Eigen::Vector3f Color() const {
+    Numbers(3);
+    Eigen::Vector3f c;
+    for (int i = 0; i < 3; ++i) c[i] = static_cast<float>(At(i).Double(0, 1, false, false));
+    return c;
+  }
+  // A file path, resolved against `base` and checked to exist.
+  std::string File(const fs::path& base) const {
+    const std::string s = String();
+    if (s.empty()) Fail("expected a file path, got \"\"");
+    fs::path p(s);
+    if (p.is_relative()) p = base / p;
+    p = fs::absolute(p).lexically_normal();
+    std::error_code ec;
+    if (!fs::is_regular_file(p, ec)) Fail("file not found: " + p.string());
+    return p.string();
+  }
+
+ private:
+  const json* j_;
+  std::string path_;
+  const std::string* source_;
+};
+
+constexpr double kRotationTolerance = 1e-4;
+
+// {key:[16] row-major 4x4} or {R:[9] row-major, t:[3] metres}.
+Rigid3 ParsePose(const Node& n, const char* matrix_key) {
+  const bool has_m = n.Has(matrix_key), has_rt = n.Has("R") || n.Has("t");
+  if (has_m == has_rt)
+    n.Fail(std::string("give either ") + matrix_key + " (16 numbers, row-major 4x4) or R (9) and t (3)");
+  Eigen::Matrix3d r;
+  Eigen::Vector3d t;
+  std::string rot_path;
+  if (has_m) {
+    const Node m = n[matrix_key];
+    const auto v = m.Numbers(16);
+    for (int i = 0; i < 3; ++i) {
+      for (int k = 0; k < 3; ++k) r(i, k) = v[4 * i + k];
+      t[i] = v[4 * i + 3];
+    }
+    if (v[12] != 0 || v[13] != 0 || v[14] != 0 || v[15] != 1)
+      m.Fail("last row must be [0, 0, 0, 1], got [" + Num(v[12]) + ", " + Num(v[13]) + ", " +
+             Num(v[14]) + ", " + Num(v[15]) + "]");
+    rot_path = matrix_key;
+  } else {
+    n.Require("R");
+    n.Require("t");
+    const auto v = n["R"].Numbers(9);
+    for (int i = 0; i < 9; ++i) r(i / 3, i % 3) = v[i];
+    t = n["t"].Vec3();
+    rot_path = "R";
+  }
+  const double err = RotationError(r);
+  if (!(err <= kRotationTolerance))
+    n[rot_path.c_str()].Fail("rotation is not orthonormal with det +1 (error " + Num(err) +
+                             ", tolerance " + Num(kRotationTolerance) + ")");
+  return {r, t};
+}
+
+PinholeCamera ParseCamera(const Node& n) {
+  n.Object({"K", "fx", "fy", "cx", "cy", "fov_deg", "width", "height"});
+  n.Require("width");
+  n.Require("height");
+  const int width = n["width"].Int(1, 65535), height = n["height"].Int(1, 65535);
+  const bool has_k = n.Has("K"), has_fov = n.Has("fov_deg");
+  const bool has_f = n.Has("fx") || n.Has("fy") || n.Has("cx") || n.Has("cy");
+  if (has_k + has_fov + has_f != 1)
+    n.Fail("give exactly one of K (9 numbers, row-major), fx+fy+cx+cy, or fov_deg");
+  PinholeCamera cam;
+  if (has_k) {
+    const Node k = n["K"];
+    const auto v = k.Numbers(9);
+    if (!(v[0] > 0)) k.At(0).Fail("fx must be > 0, got " + Num(v[0]));
+    if (!(v[4] > 0)) k.At(4).Fail("fy must be > 0, got " + Num(v[4]));
+    if (v[1] != 0) k.At(1).Fail("skew must be 0, got " + Num(v[1]));
+    if (v[3] != 0 || v[6] != 0 || v[7] != 0 || v[8] != 1)
+      k.Fail("expected [fx, 0, cx, 0, fy, cy, 0, 0, 1]");
+    Eigen::Matrix3d km;
+    for (int i = 0; i < 9; ++i) km(i / 3, i % 3) = v[i];
+    cam = PinholeCamera::FromK(km, width, height);
+  } else if (has_f) {
+    for (const char* key : {"fx", "fy", "cx", "cy"}) n.Require(key);
+    Eigen::Matrix3d km;
+    km << n["fx"].Positive(), 0, n["cx"].Double(), 0, n["fy"].Positive(), n["cy"].Double(), 0, 0, 1;
+    cam = PinholeCamera::FromK(km, width, height);
+  } else {
+    const double fov = n["fov_deg"].Double(0, 180, true, true);
+    cam = PinholeCamera::FromHorizontalFov(fov * M_PI / 180.0, width, height);
+  }
+  try {
+    cam.Check();
+  } catch (const std::invalid_argument& e) {
+    n.Fail(e.what());
+  }
+  return cam;
+}
+
+double Elevation(const Node& n) { return n.Double(0, 90, true, false); }
+
+CameraSpec ParseCameras(const Node& n) {
+  CameraSpec c;
+  if (!n.j().is_object()) n.Expected("an object");
+  n.Require("type");
+  const Node type = n["type"];
+  const std::string t = type.String();
+  if (t == "explicit") {
+    n.Object({"type", "poses"});
+    c.mode = CameraMode::kExplicit;
+    n.Require("poses");
+    const Node poses = n["poses"];
+    const size_t count = poses.Array();
+    if (count == 0) poses.Fail("explicit cameras need at least 1 pose, got 0");
+    for (size_t i = 0; i < count; ++i) {
+      const Node p = poses.At(i);
+      p.Object({"cam_from_world", "R", "t"});
+      c.cam_from_world.push_back(ParsePose(p, "cam_from_world"));
+    }
+    return c;
+  }
+  if (t == "orbit") {
+    n.Object({"type", "radius", "elevation_deg", "target", "jitter_deg"});
+    c.mode = CameraMode::kOrbit;
+    if (n.Has("radius")) c.radius = n["radius"].Positive();
+    if (n.Has("elevation_deg")) c.elevation_deg = Elevation(n["elevation_deg"]);
+  } else if (t == "hemisphere") {
+    n.Object({"type", "distance", "elevation_deg", "target", "jitter_deg"});
+    c.mode = CameraMode::kHemisphere;
+    if (n.Has("distance")) {
+      const Node d = n["distance"];
+      c.distance = d.PositiveVec2();
+      if (c.distance[0] > c.distance[1])
+        d.Fail("min must be <= max, got [" + Num(c.distance[0]) + ", " + Num(c.distance[1]) + "]");
+    }
+    if (n.Has("elevation_deg")) {
+      const Node e = n["elevation_deg"];
+      e.Numbers(2);
+      c.elevation_range_deg = {Elevation(e.At(0)), Elevation(e.At(1))};
+      if (c.elevation_range_deg[0] > c.elevation_range_deg[1])
+        e.Fail("min must be <= max, got [" + Num(c.elevation_range_deg[0]) + ", " +
+               Num(c.elevation_range_deg[1]) + "]");
+    }
+  } else {
+    std::string best = "explicit";
+    for (const char* name : {"orbit", "hemisphere"})
+      if (EditDistance(t, name) < EditDistance(t, best)) best = name;
+    type.Fail("unknown camera type " + Quote(t) + " (did you mean " + Quote(best) +
+              "? valid types: explicit, orbit, hemisphere)");
+  }
+  if (n.Has("target")) c.target = n["target"].Vec3();
+  if (n.Has("jitter_deg")) c.jitter_deg = n["jitter_deg"].Double(0, 90, false, true);
+  return c;
+}
+
+}  // namespace
+
+int EditDistance(const std::string& a, const std::string& b) {
+  std::vector<int> prev(b.size() + 1), cur(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) prev[j] = static_cast<int>(j);
+  for (size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = static_cast<int>(i);
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
+                        std::tolower(static_cast<unsigned char>(b[j - 1]));
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (same ? 0 : 1)});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+SceneSpec ParseSceneSpecJson(const json& spec, const fs::path& base_dir,
+                             const std::string& source_name) {
+  SceneSpec s;
+  s.source = source_name;
+  const Node root(spec, "", s.source);
+  root.Object({"seed", "scenes", "frames_per_scene", "split", "camera", "depth_scale", "models",
+               "distractors", "support", "objects", "placement", "cameras", "lights", "ambient",
+               "background", "render"});
+  if (root.Has("seed")) {
+    const Node n = root["seed"];
+    if (!n.j().is_number_unsigned()) n.Expected("a non-negative integer");
+    s.seed = n.j().get<uint64_t>();
+  }
+  if (root.Has("scenes")) s.num_scenes = root["scenes"].Int(1, 999999);
+  if (root.Has("split")) {
+    const Node n = root["split"];
+    s.split = n.String();
+    const bool ok = !s.split.empty() && std::all_of(s.split.begin(), s.split.end(), [](char ch) {
+      return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-';
+    });
+    if (!ok) n.Fail("expected a folder name of letters, digits, '_' or '-', got " + Describe(n.j()));
+  }
+  root.Require("camera");
+  s.camera = ParseCamera(root["camera"]);
+  if (root.Has("depth_scale")) s.depth_scale = root["depth_scale"].Positive();
+
+  // models
+  root.Require("models");
+  const Node models = root["models"];
+  if (models.Array() == 0) models.Fail("at least one model is required, got []");
+  std::map<int, size_t> model_index;
+  for (size_t i = 0; i < models.j().size(); ++i) {
+    const Node m = models.At(i);
+    m.Object({"obj_id", "path", "scale"});
+    m.Require("obj_id");
+    m.Require("path");
+    ModelSpec ms;
+    const Node id = m["obj_id"];
+    ms.obj_id = id.Int(1, 999999);
+    const auto [it, fresh] = model_index.emplace(ms.obj_id, i);
+    if (!fresh)
+      id.Fail("duplicate obj_id " + std::to_string(ms.obj_id) + " (also models[" +
+              std::to_string(it->second) + "])");
+    ms.path = m["path"].File(base_dir);
+    if (m.Has("scale")) ms.scale = m["scale"].Positive();
+    s.models.push_back(ms);
+  }
+  std::string model_ids;
+  for (const auto& [id, index] : model_index) model_ids += (model_ids.empty() ? "" : ", ") + std::to_string(id);
+  const auto check_model_id = [&](const Node& n) {
+    const int id = n.Int(1, 999999);
+    if (!model_index.count(id))
+      n.Fail("obj_id " + std::to_string(id) + " is not in models (valid: " + model_ids + ")");
+    return id;
+  };
+
+  if (root.Has("distractors")) {
+    const Node ds = root["distractors"];
+    for (size_t i = 0; i < ds.Array(); ++i) {
+      const Node d = ds.At(i);
+      d.Object({"path", "scale"});
+      d.Require("path");
+      DistractorSpec dspec;
+      dspec.path = d["path"].File(base_dir);
+      if (d.Has("scale")) dspec.scale = d["scale"].Positive();
+      s.distractors.push_back(dspec);
+    }
+  }
+
+  if (root.Has("support")) {
+    const Node n = root["support"];
+    if (n.j().is_null() || (n.j().is_boolean() && !n.j().get<bool>())) {
+      s.has_support = false;
+    } else if (!n.j().is_boolean()) {  // true keeps the defaults
+      n.Object({"visible", "size", "color", "texture"});
+      if (n.Has("visible")) s.support.visible = n["visible"].Bool();
+      if (n.Has("size")) s.support.size = n["size"].PositiveVec2();
+      if (n.Has("color")) s.support.color = n["color"].Color();
+      if (n.Has("texture")) s.support.texture = n["texture"].File(base_dir);
+    }
+  }
+
+  if (root.Has("objects")) {
+    const Node os = root["objects"];
+    for (size_t i = 0; i < os.Array(); ++i) {
+      const Node o = os.At(i);
+      o.Object({"obj_id", "world_from_model", "R", "t"});
+      o.Require("obj_id");
+      ObjectPose op;
+      op.obj_id = check_model_id(o["obj_id"]);
+      op.world_from_model = ParsePose(o, "world_from_model");
+      s.objects.push_back(op);
+    }
+  }
+
+  if (root.Has("placement")) {
+    const Node n = root["placement"];
+    n.Object({"count", "obj_ids", "num_distractors", "area", "min_gap", "max_tries"});
+    PlacementSpec& p = s.placement;
+    if (n.Has("count")) p.count = n["count"].Int(0, 10000);
+    if (n.Has("obj_ids")) {
+      const Node ids = n["obj_ids"];
+      for (size_t i = 0; i < ids.Array(); ++i) p.obj_ids.push_back(check_model_id(ids.At(i)));
+    }
+    if (n.Has("num_distractors")) {
+      const Node nd = n["num_distractors"];
+      p.num_distractors = nd.Int(0, 10000);
+      if (p.num_distractors > 0 && s.distractors.empty())
+        nd.Fail("must be 0 when no distractors are listed, got " + std::to_string(p.num_distractors));
+    }
+    if (n.Has("area")) p.area = n["area"].PositiveVec2();
+    if (n.Has("min_gap")) p.min_gap = n["min_gap"].NonNegative();
+    if (n.Has("max_tries")) p.max_tries = n["max_tries"].Int(1, 100000000);
+  }
+
+  if (root.Has("cameras")) s.cameras = ParseCameras(root["cameras"]);
+  if (s.cameras.mode == CameraMode::kExplicit) {
+    const int poses = static_cast<int>(s.cameras.cam_from_world.size());
+    if (root.Has("frames_per_scene")) {
+      const Node f = root["frames_per_scene"];
+      if (f.Int(1, 999999) != poses)
+        f.Fail("must equal the number of explicit camera poses (" + std::to_string(poses) +
+               "), got " + std::to_string(f.Int()) + "; leave it out");
+    }
+    s.frames_per_scene = poses;
+  } else if (root.Has("frames_per_scene")) {
+    s.frames_per_scene = root["frames_per_scene"].Int(1, 999999);
+  }
+
+  if (root.Has("lights")) {
+    const Node ls = root["lights"];
+    for (size_t i = 0; i < ls.Array(); ++i) {
+      const Node l = ls.At(i);
+      l.Object({"position", "intensity"});
+      LightSpec light;
+      if (l.Has("position")) light.position = l["position"].Vec3();
+      if (l.Has("intensity")) light.intensity = l["intensity"].NonNegative();
+      s.lights.push_back(light);
+    }
+  } else {
+    s.lights.push_back(LightSpec{});  // no "lights" key: one default light
+  }
+  if (root.Has("ambient")) s.ambient = root["ambient"].Double(0, 1, false, false);
+
+  if (root.Has("background")) {
+    const Node n = root["background"];
+    n.Object({"color", "images"});
+    if (n.Has("color")) s.background.color = n["color"].Color();
+    if (n.Has("images")) {
+      const Node imgs = n["images"];
+      for (size_t i = 0; i < imgs.Array(); ++i) s.background.images.push_back(imgs.At(i).File(base_dir));
+    }
+  }
+  if (root.Has("render")) {
+    const Node n = root["render"];
+    n.Object({"supersample", "normals", "depth_exr"});
+    if (n.Has("supersample")) s.render.supersample = n["supersample"].Int(1, 8);
+    if (n.Has("normals")) s.render.normals = n["normals"].Bool();
+    if (n.Has("depth_exr")) s.render.depth_exr = n["depth_exr"].Bool();
+  }
+  return s;
+}
+
+SceneSpec ParseSceneSpec(const fs::path& spec_file) {
+  const std::string source = spec_file.string();
+  std::ifstream in(spec_file, std::ios::binary);
+  if (!in) throw std::runtime_error(source + ": cannot open the scene spec");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  json j;
+  try {
+    j = json::parse(text, nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/true);
+  } catch (const json::parse_error& e) {
+    const size_t end = std::min<size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
+    const size_t line = 1 + std::count(text.begin(), text.begin() + end, '\n');
+    const size_t last_nl = text.rfind('\n', end == 0 ? 0 : end - 1);
+    const size_t column = last_nl == std::string::npos || end == 0 ? end + 1 : end - last_nl;
+    std::string what = e.what();
+    const size_t colon = what.find(": ");  // drop "[json.exception...] parse error at ...: "
+    if (colon != std::string::npos) what = what.substr(colon + 2);
+    throw std::runtime_error(source + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                             ": invalid JSON (line " + std::to_string(line) + "): " + what);
+  }
+  fs::path base = spec_file.parent_path();
+  if (base.empty()) base = ".";
+  return ParseSceneSpecJson(j, fs::absolute(base), source);
+}
+
+}  // namespace gtforge
