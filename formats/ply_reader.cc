@@ -107,7 +107,7 @@ PlyData ReadPlyData(const std::filesystem::path& path) {
         throw std::runtime_error(where + "bad property declaration '" + line + "'");
       decls.back().props.push_back(p);
     } else if (!word.empty() && word != "ply") {
-      throw std::runtime_error(where + "unexpected header line '" + line + "'");
+      out.comments.push_back(line);  // free text some exporters write without "comment"
     }
   }
   if (!has_format) throw std::runtime_error(who + ": PLY header has no format line");

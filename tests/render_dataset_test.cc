@@ -10,6 +10,7 @@
 #include "formats/bop_io.h"
 #include "formats/image_io.h"
 #include "formats/scene_spec_json.h"
+#include "formats/sixd_io.h"
 #include "tests/test_util.h"
 #include "tools/dataset_generator.h"
 
@@ -69,7 +70,9 @@ TEST(RenderDataset, MasksPartitionVisiblePixelsAndGtInfoMatchesBruteForce) {
         int owners = 0;
         for (size_t g = 0; g < f.masks_visib.size(); ++g) {
           owners += f.masks_visib[g].at(x, y);
-          if (f.masks_visib[g].at(x, y)) EXPECT_TRUE(f.masks[g].at(x, y)) << "mask must contain mask_visib";
+          if (f.masks_visib[g].at(x, y)) {
+            EXPECT_TRUE(f.masks[g].at(x, y)) << "mask must contain mask_visib";
+          }
         }
         const int inst = f.buffers.instance.at(x, y);
         const bool annotated = std::find(plan.annotated.begin(), plan.annotated.end(), inst) != plan.annotated.end();
@@ -189,6 +192,37 @@ TEST(RenderDataset, ByteIdenticalForOneAndTwoThreadsAndAfterResume) {
   ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
   EXPECT_NE(resumed.output.find("(4 resumed)"), std::string::npos) << resumed.output;
   EXPECT_EQ(t1, Snapshot(dir / "r"));
+}
+
+TEST(RenderDataset, SixdLayoutHoldsTheSameAnnotationsAsBop) {
+  TempDir dir;
+  nlohmann::json spec = SmallSpec();
+  spec["scenes"] = 1;
+  const fs::path spec_file = WriteSpec(dir, spec);
+  const std::string run = "render '" + spec_file.string() + "' -q -j 2 -o ";
+  ASSERT_EQ(RunGtforge(run + "'" + (dir / "bop").string() + "'").exit_code, 0);
+  const auto r = RunGtforge(run + "'" + (dir / "sixd").string() + "' --layout sixd");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const fs::path sixd = dir / "sixd", scene = sixd / "train_pbr" / "00";
+  EXPECT_DOUBLE_EQ(ReadSixdCamera(sixd / "camera.yml").camera.fx, 150);
+  EXPECT_EQ(ReadSixdModelsInfo(sixd / "models" / "models_info.yml").size(), 3u);
+  EXPECT_TRUE(fs::exists(sixd / "models" / "obj_01.ply"));
+  EXPECT_TRUE(fs::exists(scene / "rgb" / "0002.png"));
+  EXPECT_TRUE(fs::exists(scene / "depth" / "0002.png"));
+  EXPECT_TRUE(fs::exists(scene / "mask_visib" / "0002_00.png"));
+  const BopScene bop = ReadBopSceneFolder(dir / "bop" / "train_pbr" / "000000");
+  const SixdGt gt = ReadSixdGt(scene / "gt.yml");
+  const auto info = ReadSixdInfo(scene / "info.yml");
+  ASSERT_EQ(gt.poses.size(), bop.gt.size());
+  for (const auto& [im, poses] : bop.gt) {
+    ASSERT_EQ(gt.poses.at(im).size(), poses.size());
+    for (size_t g = 0; g < poses.size(); ++g) {
+      EXPECT_EQ(gt.poses.at(im)[g].obj_id, poses[g].obj_id);
+      EXPECT_LT((gt.poses.at(im)[g].cam_from_model.translation - poses[g].cam_from_model.translation).norm(), 1e-9);
+      EXPECT_EQ(gt.obj_bb.at(im)[g], bop.gt_info.at(im)[g].bbox_obj);
+    }
+    EXPECT_LT((info.at(im).K - bop.camera.at(im).K).norm(), 1e-9);
+  }
 }
 
 // Each case: spec edits, expected words in the message. Exit 1, no output folder.

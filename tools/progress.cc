@@ -29,7 +29,8 @@ void Progress::Finish() {
 }
 
 void Progress::Draw(bool final) {
-  if (quiet_ || (final && done_ == 0 && total_ > 0 && !tty_)) return;
+  if (quiet_ || (final && !tty_ && drawn_ == done_)) return;
+  drawn_ = done_;
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double rate = elapsed > 0 ? done_ / elapsed : 0;
   const double eta = rate > 0 ? (total_ - done_) / rate : 0;

@@ -17,7 +17,7 @@ class Progress {
  private:
   void Draw(bool final);
   std::string label_;
-  long long total_, done_ = 0;
+  long long total_, done_ = 0, drawn_ = -1;  // drawn_: done_ at the last report
   bool quiet_, tty_, finished_ = false;
   std::chrono::steady_clock::time_point start_, last_draw_;
 };
