@@ -188,5 +188,26 @@ TEST(Render, ShadowDarkensTheGroundBehindAnObject) {
   EXPECT_GT(fb.rgb.at(2, 2, 0), static_cast<uint8_t>(0.7 * 0.2 * 255 + 20));
 }
 
+TEST(Render, BackgroundImageFillsPixelsWithoutHits) {
+  PinholeCamera cam = TestCamera();
+  MeshLibrary lib({MakeBox({0.05f, 0.05f, 0.05f})});
+  RayScene scene(lib, {{0, Rigid3(Eigen::Matrix3d::Identity(), {0, 0, 0.5})}});
+  Image8 bg(cam.width, cam.height, 3, 0);  // same size as the frame: copied pixel for pixel
+  for (int y = 0; y < bg.height; ++y)
+    for (int x = 0; x < bg.width; ++x)
+      bg.at(x, y, 0) = static_cast<uint8_t>(x), bg.at(x, y, 1) = static_cast<uint8_t>(y), bg.at(x, y, 2) = 7;
+  RenderOptions opt;
+  opt.background_image = &bg;
+  const FrameBuffers fb = RenderFrame(scene, cam, Rigid3(), opt);
+  EXPECT_EQ(fb.instance.at(3, 5), -1);
+  EXPECT_EQ(fb.rgb.at(3, 5, 0), 3);
+  EXPECT_EQ(fb.rgb.at(3, 5, 1), 5);
+  EXPECT_EQ(fb.rgb.at(3, 5, 2), 7);
+  const Eigen::Vector2d c = cam.Project({0, 0, 0.475});
+  const int cx = static_cast<int>(std::lround(c.x())), cy = static_cast<int>(std::lround(c.y()));
+  EXPECT_EQ(fb.instance.at(cx, cy), 0);
+  EXPECT_NE(fb.rgb.at(cx, cy, 2), 7) << "the object is shaded, not background";
+}
+
 }  // namespace
 }  // namespace gtforge

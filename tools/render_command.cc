@@ -14,6 +14,12 @@ void AddRenderCommand(CLI::App& app, int& exit_code) {
       "render",
       "Render a synthetic BOP dataset (RGB, depth, masks, 6D poses, all JSON files) from a scene "
       "spec (docs/scene_spec.md) on an Embree ray caster.");
+  cmd->footer(
+      "Examples:\n"
+      "  gtforge render samples/scene.json -o out/demo\n"
+      "  gtforge render samples/scene.json -o out/demo --resume      # after an interruption\n"
+      "  gtforge render samples/scene.json -o out/sixd --layout sixd  # SIXD 2017 YAML layout\n"
+      "Exit codes: 0 ok, 1 bad input or runtime error (nothing partial is written), 2 usage error.");
   struct Args {
     std::string spec, output, layout = "bop", rgb_format = "png";
     int threads = DefaultThreadCount();
