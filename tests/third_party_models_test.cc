@@ -21,6 +21,8 @@ struct Model {
   bool textured;
 };
 
+void PrintTo(const Model& m, std::ostream* os) { *os << m.file; }
+
 class ThirdPartyModel : public ::testing::TestWithParam<Model> {};
 
 TEST_P(ThirdPartyModel, LoadsAndRendersVisibly) {
