@@ -208,18 +208,29 @@ RenderOptions DatasetGenerator::FrameRenderOptions(int scene_id, int im_id, int 
   return o;
 }
 
+FrameCamera DatasetGenerator::Camera(const ScenePlan& plan, int im_id) const {
+  return {spec_.camera.K(), spec_.depth_scale, plan.cam_from_world.at(im_id)};
+}
+
+std::vector<GtPose> DatasetGenerator::Poses(const ScenePlan& plan, int im_id) const {
+  std::vector<GtPose> gt;
+  for (size_t g = 0; g < plan.annotated.size(); ++g) {
+    gt.push_back({plan.obj_ids[g],
+                  plan.cam_from_world.at(im_id) * plan.instances[plan.annotated[g]].world_from_model});
+  }
+  return gt;
+}
+
 RenderedFrame DatasetGenerator::Render(const ScenePlan& plan, const RayScene& scene, int im_id,
                                        int threads) const {
   RenderedFrame f;
   const Rigid3& cam_from_world = plan.cam_from_world.at(im_id);
   f.buffers = RenderFrame(scene, spec_.camera, cam_from_world,
                           FrameRenderOptions(plan.scene_id, im_id, threads));
-  f.camera.K = spec_.camera.K();
-  f.camera.depth_scale = spec_.depth_scale;
-  f.camera.cam_from_world = cam_from_world;
+  f.camera = Camera(plan, im_id);
+  f.gt = Poses(plan, im_id);
   for (size_t g = 0; g < plan.annotated.size(); ++g) {
     const int inst = plan.annotated[g];
-    f.gt.push_back({plan.obj_ids[g], cam_from_world * plan.instances[inst].world_from_model});
     Silhouette full = RenderSilhouette(scene.Only(inst), spec_.camera, cam_from_world, threads);
     Image8 visible = VisibleMask(f.buffers.instance, inst);
     f.gt_info.push_back(ComputeGtInfo(full, visible, f.buffers.depth));
@@ -227,6 +238,28 @@ RenderedFrame DatasetGenerator::Render(const ScenePlan& plan, const RayScene& sc
     f.masks_visib.push_back(std::move(visible));
   }
   return f;
+}
+
+// Writes a frame's images (rgb, depth, masks and the optional extras), in parallel.
+void DatasetGenerator::WriteFrameImages(const DatasetPaths& paths, const fs::path& scene_dir, int im,
+                                        const RenderedFrame& f, const GeneratorOptions& o) const {
+  std::vector<std::function<void()>> writes;
+  writes.push_back([&] {
+    const fs::path p = paths.RgbPath(scene_dir, im, o.rgb_format);
+    if (o.rgb_format == "jpg") WriteJpeg(p, f.buffers.rgb, 95);
+    else WritePng(p, f.buffers.rgb, 1);
+  });
+  writes.push_back([&] { WritePng16(paths.DepthPath(scene_dir, im), DepthPng(f.buffers.depth, spec_.depth_scale), 1); });
+  if (spec_.render.depth_exr)
+    writes.push_back([&] { WriteExrDepth(scene_dir / "depth_exr" / (paths.ImageStem(im) + ".exr"), f.buffers.depth); });
+  if (spec_.render.normals)
+    writes.push_back([&] { WritePng(scene_dir / "normal" / (paths.ImageStem(im) + ".png"), NormalPng(f.buffers.normals), 1); });
+  for (size_t g = 0; g < f.masks.size(); ++g) {
+    const int gt_id = static_cast<int>(g);
+    writes.push_back([&, g, gt_id] { WritePng(paths.MaskPath(scene_dir, im, gt_id), Scaled255(f.masks[g]), 1); });
+    writes.push_back([&, g, gt_id] { WritePng(paths.MaskVisibPath(scene_dir, im, gt_id), Scaled255(f.masks_visib[g]), 1); });
+  }
+  ParallelFor(static_cast<int>(writes.size()), o.threads, [&](int i) { writes[i](); });
 }
 
 GenerationSummary DatasetGenerator::Run(const GeneratorOptions& o) const {
@@ -253,33 +286,14 @@ GenerationSummary DatasetGenerator::Run(const GeneratorOptions& o) const {
     const fs::path scene_dir = paths.SceneDir(spec_.split, plan.scene_id);
     for (int im = 0; im < spec_.frames_per_scene; ++im) {
       const fs::path record = partial / spec_.split / std::to_string(plan.scene_id) / (std::to_string(im) + ".json");
-      const Rigid3& cam_from_world = plan.cam_from_world[im];
-      FrameCamera cam{spec_.camera.K(), spec_.depth_scale, cam_from_world};
-      std::vector<GtPose> gt;
-      for (size_t g = 0; g < plan.annotated.size(); ++g)
-        gt.push_back({plan.obj_ids[g], cam_from_world * plan.instances[plan.annotated[g]].world_from_model});
+      std::vector<GtPose> gt = Poses(plan, im);
       std::vector<GtInfo> gt_info;
       if (o.resume && fs::exists(record)) {
         gt_info = ReadGtInfoRecord(record);
         ++summary.frames_resumed;
       } else {
         const RenderedFrame f = Render(plan, scene, im, o.threads);
-        std::vector<std::function<void()>> writes;
-        writes.push_back([&] {
-          const fs::path p = paths.RgbPath(scene_dir, im, o.rgb_format);
-          if (o.rgb_format == "jpg") WriteJpeg(p, f.buffers.rgb, 95);
-          else WritePng(p, f.buffers.rgb, 1);
-        });
-        writes.push_back([&] { WritePng16(paths.DepthPath(scene_dir, im), DepthPng(f.buffers.depth, spec_.depth_scale), 1); });
-        if (spec_.render.depth_exr)
-          writes.push_back([&] { WriteExrDepth(scene_dir / "depth_exr" / (paths.ImageStem(im) + ".exr"), f.buffers.depth); });
-        if (spec_.render.normals)
-          writes.push_back([&] { WritePng(scene_dir / "normal" / (paths.ImageStem(im) + ".png"), NormalPng(f.buffers.normals), 1); });
-        for (size_t g = 0; g < f.masks.size(); ++g) {
-          writes.push_back([&, g] { WritePng(paths.MaskPath(scene_dir, im, static_cast<int>(g)), Scaled255(f.masks[g]), 1); });
-          writes.push_back([&, g] { WritePng(paths.MaskVisibPath(scene_dir, im, static_cast<int>(g)), Scaled255(f.masks_visib[g]), 1); });
-        }
-        ParallelFor(static_cast<int>(writes.size()), o.threads, [&](int i) { writes[i](); });
+        WriteFrameImages(paths, scene_dir, im, f, o);
         gt_info = f.gt_info;
         WriteFileAtomic(record, GtInfoRecord(gt_info).dump());
       }
@@ -289,7 +303,7 @@ GenerationSummary DatasetGenerator::Run(const GeneratorOptions& o) const {
       }
       for (const auto& [obj_id, count] : visible_per_obj) targets.push_back({plan.scene_id, im, obj_id, count});
       summary.annotations += static_cast<int>(gt.size());
-      bop.camera[im] = cam;
+      bop.camera[im] = Camera(plan, im);
       bop.gt[im] = std::move(gt);
       bop.gt_info[im] = std::move(gt_info);
       ++summary.frames;

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "formats/dataset_paths.h"
 #include "libdata/bop.h"
 #include "libdata/mesh.h"
 #include "libdata/scene_spec.h"
@@ -67,9 +68,14 @@ class DatasetGenerator {
   RenderedFrame Render(const ScenePlan& plan, const RayScene& scene, int im_id, int threads) const;
   // The whole job.
   GenerationSummary Run(const GeneratorOptions& options) const;
+  // scene_camera and scene_gt entries of a frame (no rendering needed).
+  FrameCamera Camera(const ScenePlan& plan, int im_id) const;
+  std::vector<GtPose> Poses(const ScenePlan& plan, int im_id) const;
 
  private:
   RenderOptions FrameRenderOptions(int scene_id, int im_id, int threads) const;
+  void WriteFrameImages(const DatasetPaths& paths, const std::filesystem::path& scene_dir, int im_id,
+                        const RenderedFrame& frame, const GeneratorOptions& options) const;
   SceneSpec spec_;
   std::vector<TriangleMesh> models_;       // centred, parallel to spec_.models
   std::vector<TriangleMesh> distractors_;  // parallel to spec_.distractors
