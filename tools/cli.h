@@ -13,6 +13,7 @@ int RunCli(int argc, char** argv);
 // Each domain file defines one of these; it adds its subcommand and sets its callback. The
 // callback returns the exit code through `exit_code`.
 void AddRenderCommand(CLI::App& app, int& exit_code);
+void AddFruxelCommand(CLI::App& app, int& exit_code);
 void AddBenchCommand(CLI::App& app, int& exit_code);
 
 }  // namespace gtforge

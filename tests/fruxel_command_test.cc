@@ -1,0 +1,160 @@
+// gtforge fruxel on a small BOP dataset written here: outputs, Z-GAN layout, NumPy loading,
+// refusals that write nothing (bad parameters, existing output, an open mesh), convert.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <set>
+#include <fstream>
+
+#include "formats/atomic_file.h"
+#include "formats/bop_io.h"
+#include "formats/image_io.h"
+#include "formats/mesh_io.h"
+#include "formats/npy.h"
+#include "formats/ply_writer.h"
+#include "libdata/mesh.h"
+#include "test_util.h"
+
+namespace gtforge {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::CountFiles;
+using testing::RunGtforge;
+using testing::TempDir;
+
+// camera 160 x 120, two models (sphere, box), one scene with two frames of two objects each.
+void WriteDataset(const fs::path& root, const TriangleMesh& obj1) {
+  BopCamera cam;
+  cam.camera = PinholeCamera::FromK((Eigen::Matrix3d() << 200, 0, 79.5, 0, 200, 59.5, 0, 0, 1).finished(), 160, 120);
+  WriteBopCamera(root / "camera.json", cam);
+  WritePly(root / "models" / "obj_000001.ply", obj1, 1000);
+  WritePly(root / "models" / "obj_000002.ply", MakeSubdividedBox(Eigen::Vector3f(0.08f, 0.06f, 0.05f), 3), 1000);
+  std::map<int, FrameCamera> cams;
+  std::map<int, std::vector<GtPose>> gt;
+  for (int im = 0; im < 2; ++im) {
+    cams[im].K = cam.camera.K();
+    const Eigen::Matrix3d r = Eigen::AngleAxisd(0.4 + im, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
+    gt[im] = {GtPose{1, Rigid3(r, Eigen::Vector3d(-0.06, 0.01, 0.7 + 0.1 * im))},
+              GtPose{2, Rigid3(r.transpose(), Eigen::Vector3d(0.07, -0.02, 0.8))}};
+    WritePng(root / "train" / "000000" / "rgb" / (std::string("00000") + char('0' + im) + ".png"), Image8(160, 120, 3, 50));
+  }
+  WriteSceneCamera(root / "train" / "000000" / "scene_camera.json", cams);
+  WriteSceneGt(root / "train" / "000000" / "scene_gt.json", gt);
+}
+
+std::string Q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+bool HaveNumpy() { return std::system("python3 -c 'import numpy' >/dev/null 2>&1") == 0; }
+
+TEST(FruxelCommandTest, WritesSceneFilesAndZganLayout) {
+  TempDir dir;
+  WriteDataset(dir.path(), MakeUvSphere(0.05f, 24, 48));
+  const auto r = RunGtforge("fruxel " + Q(dir.path()) + " --near 0.3 --far 1.5 --slices 32 --downsample 4 "
+                            "--labels instance -j 2 --zgan " + Q(dir / "zgan"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const fs::path scene = dir / "train" / "000000";
+  const NpyArray a = ReadNpy(scene / "fruxel" / "000000.npy");
+  EXPECT_EQ(a.dtype, NpyDtype::kU2);
+  EXPECT_EQ(a.shape, (std::vector<size_t>{30, 40, 32}));
+  std::set<uint16_t> labels;
+  for (size_t c = 0; c < a.size(); ++c) labels.insert(uint16_t(uint8_t(a.data[2 * c]) | uint8_t(a.data[2 * c + 1]) << 8));
+  EXPECT_EQ(labels, (std::set<uint16_t>{0, 1, 2})) << "gt_id + 1 for both objects";
+  EXPECT_TRUE(fs::exists(scene / "fruxel" / "000001.npy"));
+  const std::string json = ReadFileBytes(scene / "scene_fruxel.json");
+  EXPECT_NE(json.find("\"dtype\": \"<u2\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"labels\": \"instance\""), std::string::npos) << json;
+  const NpyArray z = ReadNpy(dir / "zgan" / "FruxelModels" / "train_000000_000001.npy");
+  EXPECT_EQ(z.dtype, NpyDtype::kU1);
+  EXPECT_EQ(z.shape, (std::vector<size_t>{30, 40, 32}));
+  EXPECT_TRUE(fs::exists(dir / "zgan" / "ColorImages" / "train_000000_000001.png"));
+  if (!HaveNumpy()) {
+    std::printf("python3 numpy not installed: NumPy load not checked (header bytes are, in npy_test)\n");
+    return;
+  }
+  const std::string py = "python3 -c \"import numpy as np; a = np.load('" +
+                         (dir / "zgan" / "FruxelModels" / "train_000000_000001.npy").string() +
+                         "'); assert a.dtype == np.uint8 and a.shape == (30, 40, 32) and set(np.unique(a)) == {0, 1}\"";
+  EXPECT_EQ(std::system(py.c_str()), 0);
+}
+
+TEST(FruxelCommandTest, BadParametersAndExistingOutputWriteNothing) {
+  TempDir dir;
+  WriteDataset(dir.path(), MakeUvSphere(0.05f, 24, 48));
+  const int before = CountFiles(dir.path());
+  const std::string base = "fruxel " + Q(dir.path()) + " ";
+  struct Case {
+    std::string args, expect;
+  };
+  for (const Case& c : {Case{"--near 1.5 --far 0.3", "near"}, Case{"--slices 0", "slices"},
+                        Case{"--downsample 7", "does not divide"}, Case{"--near 0.3 --far 0.3", "less than far"}}) {
+    const auto r = RunGtforge(base + c.args);
+    EXPECT_NE(r.exit_code, 0) << c.args;
+    EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.args << ": " << r.output;
+    EXPECT_EQ(CountFiles(dir.path()), before) << c.args << " wrote something";
+  }
+  ASSERT_EQ(RunGtforge(base + "--slices 8 --downsample 8").exit_code, 0);
+  const auto again = RunGtforge(base + "--slices 8 --downsample 8");
+  EXPECT_EQ(again.exit_code, 1);
+  EXPECT_NE(again.output.find("--overwrite"), std::string::npos) << again.output;
+  EXPECT_EQ(RunGtforge(base + "--slices 8 --downsample 8 --overwrite").exit_code, 0);
+}
+
+TEST(FruxelCommandTest, OpenMeshIsRejectedByNameUnlessDropped) {
+  const fs::path stl = testing::AssimpModelsDir() / "STL" / "sphereWithHole.stl";
+  if (!fs::exists(stl)) GTEST_SKIP() << stl << " not installed";
+  TriangleMesh open = LoadMesh(stl);
+  open.Translate(-(open.Min() + open.Max()) / 2);
+  open.Scale(0.1f / (open.Max() - open.Min()).maxCoeff());
+  TempDir dir;
+  WriteDataset(dir.path(), open);
+  const int before = CountFiles(dir.path());
+  const auto r = RunGtforge("fruxel " + Q(dir.path()) + " --slices 16 --downsample 8");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("obj_000001.ply"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("does not bound a volume (open"), std::string::npos) << r.output;
+  EXPECT_EQ(CountFiles(dir.path()), before);
+  // --open-mesh drop: sliced anyway, with a warning; unclosed intervals are dropped, so every
+  // occupied cell is backed by an entering and a leaving crossing.
+  const auto d = RunGtforge("fruxel " + Q(dir.path()) + " --slices 16 --downsample 8 --labels class --open-mesh drop");
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  EXPECT_NE(d.output.find("warning"), std::string::npos) << d.output;
+  const NpyArray a = ReadNpy(dir / "train" / "000000" / "fruxel" / "000000.npy");
+  long long open_cells = 0;
+  for (size_t c = 0; c < a.size(); ++c) open_cells += uint8_t(a.data[2 * c]) == 1;
+  EXPECT_GT(open_cells, 0) << "the open sphere still fills the columns that cross it twice";
+}
+
+TEST(FruxelCommandTest, ConvertToDepthAndSilhouette) {
+  TempDir dir;
+  WriteDataset(dir.path(), MakeUvSphere(0.05f, 24, 48));
+  ASSERT_EQ(RunGtforge("fruxel " + Q(dir.path()) + " --slices 64 --downsample 4 --near 0.4 --far 1.2").exit_code, 0);
+  const fs::path f = dir / "train" / "000000" / "fruxel" / "000000.npy";
+  auto r = RunGtforge("fruxel convert " + Q(f) + " --near 0.4 --far 1.2 --to depth -o " + Q(dir / "d.npy"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const NpyArray d = ReadNpy(dir / "d.npy");
+  EXPECT_EQ(d.dtype, NpyDtype::kF4);
+  ASSERT_EQ(d.shape, (std::vector<size_t>{30, 40}));
+  std::vector<float> z(d.size());
+  std::memcpy(z.data(), d.data.data(), d.data.size());
+  int hit = 0;
+  for (float x : z) {
+    if (x == 0) continue;
+    ++hit;
+    EXPECT_GT(x, 0.55f);  // nearest surface at about 0.64 m
+    EXPECT_LT(x, 0.85f);
+  }
+  EXPECT_GT(hit, 20);
+  r = RunGtforge("fruxel convert " + Q(f) + " --near 0.4 --far 1.2 --to silhouette -o " + Q(dir / "s.png"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Image8 s = ReadPng8(dir / "s.png");
+  int on = 0;
+  for (uint8_t x : s.data) on += x == 255;
+  EXPECT_EQ(on, hit) << "silhouette = columns with a depth";
+}
+
+}  // namespace
+}  // namespace gtforge
