@@ -73,6 +73,7 @@ int BenchFruxel(const std::string& spec_path, int threads, int repeats, int res,
               fov * 180 / M_PI, threads, repeats);
   FruxelOptions o;
   o.threads = threads;
+  o.z_test = FruxelOptions::ZTest::kMidpoint;  // the same cell-centre test as the parity baseline
   FruxelVolume vol;
   const double slice_s = Seconds([&] { vol = SliceFruxels(all, grid, o); }, repeats);
   const std::filesystem::path dir =
@@ -99,14 +100,14 @@ int BenchFruxel(const std::string& spec_path, int threads, int repeats, int res,
     agree += (parity[c] != 0) == (vol.labels[c] != 0);
     occ += vol.labels[c] != 0;
   }
-  std::printf("all-hits fruxel slicing (no writing):   %9.2f volumes/s  (%.2f ms/volume, %lld occupied cells)\n",
+  std::printf("all-hits fruxel slicing, midpoint z test (no writing): %9.2f volumes/s  (%.2f ms/volume, %lld occupied cells)\n",
               1 / slice_s, slice_s * 1e3, occ);
-  std::printf("all-hits fruxel slicing + .npy written: %9.2f volumes/s  (%.2f ms/volume)\n", 1 / write_s, write_s * 1e3);
-  std::printf("all-hits ray queries alone:             %9.2f volumes/s  (%.2f ms; slicing / queries = %.2f, target <= 2)\n",
+  std::printf("all-hits fruxel slicing + .npy written:                %9.2f volumes/s  (%.2f ms/volume)\n", 1 / write_s, write_s * 1e3);
+  std::printf("all-hits ray queries alone:                            %9.2f volumes/s  (%.2f ms; slicing / queries = %.2f, target <= 2)\n",
               1 / query_s, query_s * 1e3, slice_s / query_s);
-  std::printf("baseline, one parity ray per cell:      %9.3f volumes/s  (%.1f ms/volume, %zu rays)\n", 1 / parity_s,
+  std::printf("baseline, one parity ray per cell:                     %9.3f volumes/s  (%.1f ms/volume, %zu rays)\n", 1 / parity_s,
               parity_s * 1e3, parity.size());
-  std::printf("ratio all-hits / parity baseline:       %9.1fx  (target >= 50x); cells agreeing: %.5f\n",
+  std::printf("ratio all-hits / parity baseline:                      %9.1fx  (target >= 50x); cells agreeing: %.5f\n",
               parity_s / slice_s, double(agree) / parity.size());
   return 0;
 }
