@@ -55,12 +55,12 @@ TEST(NpyTest, RoundTripThroughFile) {
 }
 
 TEST(NpyTest, NumpyLoadsIt) {
-  if (std::system("python3 -c 'import numpy' >/dev/null 2>&1") != 0) GTEST_SKIP() << "python3 numpy not installed";
+  // Debian's python3-numpy (scripts/install-deps.sh) for the system interpreter, not a pyenv one.
   testing::TempDir dir;
   std::vector<uint16_t> v(2 * 3 * 4);
   for (size_t i = 0; i < v.size(); ++i) v[i] = static_cast<uint16_t>(1000 * i);
   WriteNpy(dir / "v.npy", NpyDtype::kU2, {2, 3, 4}, v.data(), v.size() * 2);
-  const std::string cmd = "python3 -c \"import numpy as np; a = np.load('" + (dir / "v.npy").string() +
+  const std::string cmd = "/usr/bin/python3 -c \"import numpy as np; a = np.load('" + (dir / "v.npy").string() +
                           "'); assert a.dtype == np.uint16 and a.shape == (2, 3, 4) and a[1, 2, 3] == 23000, (a.dtype, a.shape)\"";
   EXPECT_EQ(std::system(cmd.c_str()), 0);
 }
