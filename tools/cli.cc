@@ -14,6 +14,7 @@ int RunCli(int argc, char** argv) {
   AddRenderCommand(app, exit_code);
   AddFruxelCommand(app, exit_code);
   AddBenchCommand(app, exit_code);
+  AddEvalCommand(app, exit_code);  // after AddBenchCommand: it adds `bench eval-det`
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -15,5 +15,6 @@ int RunCli(int argc, char** argv);
 void AddRenderCommand(CLI::App& app, int& exit_code);
 void AddFruxelCommand(CLI::App& app, int& exit_code);
 void AddBenchCommand(CLI::App& app, int& exit_code);
+void AddEvalCommand(CLI::App& app, int& exit_code);  // after AddBenchCommand: adds bench eval-det
 
 }  // namespace gtforge
