@@ -15,6 +15,8 @@ int RunCli(int argc, char** argv) {
   AddFruxelCommand(app, exit_code);
   AddBenchCommand(app, exit_code);
   AddEvalCommand(app, exit_code);  // after AddBenchCommand: it adds `bench eval-det`
+  AddKeypointsCommand(app, exit_code);  // after AddBenchCommand: it adds `bench keypoints`
+  AddExportCommand(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

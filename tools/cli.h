@@ -16,5 +16,7 @@ void AddRenderCommand(CLI::App& app, int& exit_code);
 void AddFruxelCommand(CLI::App& app, int& exit_code);
 void AddBenchCommand(CLI::App& app, int& exit_code);
 void AddEvalCommand(CLI::App& app, int& exit_code);  // after AddBenchCommand: adds bench eval-det
+void AddKeypointsCommand(CLI::App& app, int& exit_code);  // after AddBenchCommand: adds bench keypoints
+void AddExportCommand(CLI::App& app, int& exit_code);
 
 }  // namespace gtforge
