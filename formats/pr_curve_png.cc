@@ -68,6 +68,7 @@ std::string EncodePrCurvePng(const std::string& title, const std::vector<PrCurve
     const int x = width - legend_w;
     cv::line(img, cv::Point(x, y), cv::Point(x + 24, y), Colour(c), 3, cv::LINE_AA);
     cv::putText(img, curve.name, cv::Point(x + 32, y + 5), font, 0.45, black, 1, cv::LINE_AA);
+    cv::putText(img, curve.value, cv::Point(x + 165, y + 5), font, 0.45, black, 1, cv::LINE_AA);
   }
   std::vector<uchar> png;
   if (!cv::imencode(".png", img, png, {cv::IMWRITE_PNG_COMPRESSION, 3}))

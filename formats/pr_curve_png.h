@@ -9,7 +9,8 @@
 namespace gtforge {
 
 struct PrCurve {
-  std::string name;                       // legend text, e.g. "chair  AP 88.7"
+  std::string name;                       // legend text, e.g. "chair"
+  std::string value;                      // legend's second column, e.g. "AP 88.7"
   std::vector<double> recall, precision;  // one point per score-sorted prediction
 };
 

@@ -125,9 +125,9 @@ int RunEvalDet(const EvalDetArgs& a) {
     std::vector<PrCurve> curves;
     for (const ClassDetResult& c : r.classes) {
       if (!c.has_gt) continue;
-      char name[64];
-      std::snprintf(name, sizeof name, "%-14s AP %5.1f", ScanNetDetClassName(c.label), 100.0 * c.ap);
-      curves.push_back({name, c.recall_curve, c.precision_curve});
+      char ap[32];
+      std::snprintf(ap, sizeof ap, "AP %.1f", 100.0 * c.ap);
+      curves.push_back({ScanNetDetClassName(c.label), ap, c.recall_curve, c.precision_curve});
     }
     char title[96];
     std::snprintf(title, sizeof title, "PR curves at IoU %.2f  (mAP %.2f)", r.iou, 100.0 * r.map);
