@@ -98,7 +98,9 @@ std::vector<GtInfo> ReadGtInfoRecord(const fs::path& path) {
 std::string RunFingerprint(const SceneSpec& spec, const GeneratorOptions& o) {
   std::string s = ReadFileBytes(spec.source);
   s += "|layout=" + std::to_string(static_cast<int>(o.layout)) + "|rgb=" + o.rgb_format;
-  return std::to_string(std::hash<std::string>{}(s));
+  uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a: the same on every build, unlike std::hash
+  for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ull;
+  return std::to_string(h);
 }
 
 bool HasEntries(const fs::path& dir) {
