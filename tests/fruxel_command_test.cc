@@ -11,9 +11,11 @@
 
 #include "formats/atomic_file.h"
 #include "formats/bop_io.h"
+#include "formats/fruxel_sheet.h"
 #include "formats/image_io.h"
 #include "formats/mesh_io.h"
 #include "formats/npy.h"
+#include "formats/npz.h"
 #include "formats/ply_writer.h"
 #include "libdata/mesh.h"
 #include "test_util.h"
@@ -48,7 +50,8 @@ void WriteDataset(const fs::path& root, const TriangleMesh& obj1) {
 
 std::string Q(const fs::path& p) { return "'" + p.string() + "'"; }
 
-bool HaveNumpy() { return std::system("python3 -c 'import numpy' >/dev/null 2>&1") == 0; }
+// Debian's python3-numpy is installed for the system interpreter (not a pyenv python3 on PATH).
+bool HaveNumpy() { return std::system("/usr/bin/python3 -c 'import numpy' >/dev/null 2>&1") == 0; }
 
 TEST(FruxelCommandTest, WritesSceneFilesAndZganLayout) {
   TempDir dir;
@@ -75,7 +78,7 @@ TEST(FruxelCommandTest, WritesSceneFilesAndZganLayout) {
     std::printf("python3 numpy not installed: NumPy load not checked (header bytes are, in npy_test)\n");
     return;
   }
-  const std::string py = "python3 -c \"import numpy as np; a = np.load('" +
+  const std::string py = "/usr/bin/python3 -c \"import numpy as np; a = np.load('" +
                          (dir / "zgan" / "FruxelModels" / "train_000000_000001.npy").string() +
                          "'); assert a.dtype == np.uint8 and a.shape == (30, 40, 32) and set(np.unique(a)) == {0, 1}\"";
   EXPECT_EQ(std::system(py.c_str()), 0);
@@ -154,6 +157,145 @@ TEST(FruxelCommandTest, ConvertToDepthAndSilhouette) {
   int on = 0;
   for (uint8_t x : s.data) on += x == 255;
   EXPECT_EQ(on, hit) << "silhouette = columns with a depth";
+}
+
+long long NonZero(const NpyArray& a) {
+  long long n = 0;
+  const size_t item = NpyItemSize(a.dtype);
+  for (size_t c = 0; c < a.size(); ++c)
+    for (size_t b = 0; b < item; ++b)
+      if (a.data[c * item + b]) {
+        ++n;
+        break;
+      }
+  return n;
+}
+
+TEST(FruxelCommandTest, ConvertToVoxelsAndBack) {
+  TempDir dir;
+  WriteDataset(dir.path(), MakeUvSphere(0.05f, 24, 48));
+  ASSERT_EQ(RunGtforge("fruxel " + Q(dir.path()) + " --slices 64 --downsample 4 --near 0.4 --far 1.2 --labels instance").exit_code, 0);
+  const fs::path f = dir / "train" / "000000" / "fruxel" / "000001.npy";
+  // K, near, far, downsample and labels come from scene_camera.json / scene_fruxel.json.
+  // Voxel size 0.004 m: no larger than the nearest occupied cells (4 * 0.64 / 200 = 12.8 mm
+  // laterally, 12.5 mm deep), so the round trip is exact.
+  auto r = RunGtforge("fruxel convert " + Q(f) + " --to voxel --voxel-size 0.004 -o " + Q(dir / "v.npz"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto at = r.output.find("--voxel-origin ");
+  ASSERT_NE(at, std::string::npos) << r.output;
+  const std::string grid_args = r.output.substr(at, r.output.find(" (camera frame") - at);
+  const NpyArray v = ReadNpyOrNpz(dir / "v.npz");
+  EXPECT_EQ(v.dtype, NpyDtype::kU2);
+  ASSERT_EQ(v.shape.size(), 3u);
+  EXPECT_NE(grid_args.find("--voxel-dims " + std::to_string(v.shape[1]) + "," + std::to_string(v.shape[0]) + "," +
+                           std::to_string(v.shape[2])), std::string::npos) << grid_args;
+  // A ball of radius 5 cm in 4 mm voxels: about 4/3 pi 0.05^3 / 0.004^3 = 8181 voxels (the box too).
+  EXPECT_GT(NonZero(v), 8000);
+  r = RunGtforge("fruxel convert " + Q(dir / "v.npz") + " --from-voxel --K 200,200,79.5,59.5 --downsample 4 --near 0.4 "
+                 "--far 1.2 --fruxel-dims 40,30,64 " + grid_args + " -o " + Q(dir / "back.npy"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const NpyArray a = ReadNpy(f), b = ReadNpy(dir / "back.npy");
+  ASSERT_EQ(a.shape, b.shape);
+  EXPECT_EQ(a.data, b.data) << "fruxel -> 4 mm voxels -> fruxel is exact";
+  // Refusals: no camera for a file outside a scene folder, a shape that contradicts --voxel-dims.
+  WriteFileAtomic(dir / "loose.npy", ReadFileBytes(f));
+  const int before = CountFiles(dir.path());
+  r = RunGtforge("fruxel convert " + Q(dir / "loose.npy") + " --to voxel -o " + Q(dir / "x.npy"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("loose.npy: the voxel conversion needs the camera"), std::string::npos) << r.output;
+  r = RunGtforge("fruxel convert " + Q(dir / "v.npz") + " --from-voxel --K 200,200,79.5,59.5 --downsample 4 "
+                 "--fruxel-dims 40,30,64 --voxel-dims 1,2,3 -o " + Q(dir / "x.npy"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("does not match --voxel-dims"), std::string::npos) << r.output;
+  r = RunGtforge("fruxel convert " + Q(f) + " --to voxel --voxel-size -1 -o " + Q(dir / "x.npy"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("size must be"), std::string::npos) << r.output;
+  EXPECT_EQ(CountFiles(dir.path()), before);
+}
+
+TEST(FruxelCommandTest, ShowWritesASheetOfTheDocumentedSize) {
+  TempDir dir;
+  WriteDataset(dir.path(), MakeUvSphere(0.05f, 24, 48));
+  ASSERT_EQ(RunGtforge("fruxel " + Q(dir.path()) + " --slices 64 --downsample 4 --near 0.4 --far 1.2 --labels instance").exit_code, 0);
+  const fs::path f = dir / "train" / "000000" / "fruxel" / "000000.npy";
+  // 40 x 30 columns, default scale ceil(160 / 40) = 4: tiles 160 x 120; RGB found in rgb/.
+  auto r = RunGtforge("fruxel show " + Q(f) + " -o " + Q(dir / "sheet.png"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("rgb/000000.png"), std::string::npos) << r.output;
+  FruxelSheetOptions o;
+  o.slices.resize(8);
+  o.scale = 4;
+  o.columns = 4;
+  Image8 rgb(160, 120, 3);
+  o.rgb = &rgb;
+  int w, h;
+  SheetSize(40, 30, o, &w, &h);
+  EXPECT_EQ(w, kSheetPad + 4 * (160 + kSheetPad));
+  EXPECT_EQ(h, kSheetPad + 3 * (kSheetLabel + 120 + kSheetPad));
+  Image8 sheet = ReadPng8(dir / "sheet.png");
+  EXPECT_EQ(sheet.width, w);
+  EXPECT_EQ(sheet.height, h);
+  EXPECT_EQ(sheet.channels, 3);
+  // Chosen slices, 3 per row, scale 2, no RGB (a Z-GAN-style file with --near/--far).
+  WriteFileAtomic(dir / "loose.npy", ReadFileBytes(f));
+  r = RunGtforge("fruxel show " + Q(dir / "loose.npy") + " --near 0.4 --far 1.2 --slices 10,20,30,40 --columns 3 --scale 2 -o " +
+                 Q(dir / "s2.png"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  o.slices.resize(4);
+  o.scale = 2;
+  o.columns = 3;
+  o.rgb = nullptr;
+  SheetSize(40, 30, o, &w, &h);
+  sheet = ReadPng8(dir / "s2.png");
+  EXPECT_EQ(sheet.width, w);
+  EXPECT_EQ(sheet.height, h);
+  EXPECT_EQ(w, kSheetPad + 3 * (80 + kSheetPad));
+  EXPECT_EQ(h, kSheetPad + 3 * (kSheetLabel + 60 + kSheetPad));
+  // An empty volume still gives a sheet (black depth and slices).
+  const std::vector<uint8_t> zeros(30 * 40 * 64, 0);
+  WriteNpy(dir / "empty.npy", NpyDtype::kU1, {30, 40, 64}, zeros.data(), zeros.size());
+  r = RunGtforge("fruxel show " + Q(dir / "empty.npy") + " -o " + Q(dir / "empty.png"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  sheet = ReadPng8(dir / "empty.png");
+  o.slices.resize(8);
+  o.scale = 4;
+  o.columns = 4;
+  SheetSize(40, 30, o, &w, &h);
+  EXPECT_EQ(sheet.width, w);
+  EXPECT_EQ(sheet.height, h);
+  // Bad slice: one line, no file.
+  r = RunGtforge("fruxel show " + Q(f) + " --slices 64 -o " + Q(dir / "bad.png"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("slice 64 out of range [0, 64)"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "bad.png"));
+}
+
+TEST(FruxelCommandTest, NpzSceneOutputLoadsInNumpyAndEqualsTheNpy) {
+  TempDir dir;
+  WriteDataset(dir.path(), MakeUvSphere(0.05f, 24, 48));
+  const std::string base = "fruxel " + Q(dir.path()) + " --slices 32 --downsample 4 --labels class ";
+  ASSERT_EQ(RunGtforge(base).exit_code, 0);
+  const fs::path scene = dir / "train" / "000000";
+  const NpyArray npy = ReadNpy(scene / "fruxel" / "000000.npy");
+  fs::rename(scene / "fruxel", dir / "npy");
+  const auto r = RunGtforge(base + "--npz --overwrite");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const fs::path npz = scene / "fruxel" / "000000.npz";
+  ASSERT_TRUE(fs::exists(npz));
+  EXPECT_FALSE(fs::exists(scene / "fruxel" / "000000.npy"));
+  const NpyArray z = ReadNpyOrNpz(npz, "fruxel");
+  EXPECT_EQ(z.dtype, npy.dtype);
+  EXPECT_EQ(z.shape, npy.shape);
+  EXPECT_EQ(z.data, npy.data);
+  const auto bytes = fs::file_size(npz), raw = fs::file_size(dir / "npy" / "000000.npy");
+  std::printf(".npz %ju bytes, .npy %ju bytes (%.1fx smaller)\n", uintmax_t(bytes), uintmax_t(raw), double(raw) / bytes);
+  EXPECT_LT(bytes * 10, raw);
+  EXPECT_NE(ReadFileBytes(scene / "scene_fruxel.json").find("fruxel/{im_id:06d}.npz"), std::string::npos);
+  ASSERT_TRUE(HaveNumpy());
+  const std::string py = "/usr/bin/python3 -c \"import numpy as np; z = np.load('" + npz.string() + "')['fruxel']; a = np.load('" +
+                         (dir / "npy" / "000000.npy").string() +
+                         "'); assert z.dtype == np.uint16 and z.shape == (30, 40, 32) and np.array_equal(z, a) and set(np.unique(z)) == {0, 1, 2}\"";
+  EXPECT_EQ(std::system(py.c_str()), 0);
 }
 
 }  // namespace

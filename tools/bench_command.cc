@@ -1,5 +1,6 @@
 // gtforge bench render: throughput of the ground-truth pass against raw Embree on the same
 // scene, thread scaling, and full BOP frames per second with every output written.
+// gtforge bench fruxel: tools/fruxel_bench.h.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include "render/raw_trace.h"
 #include "tools/cli.h"
 #include "tools/dataset_generator.h"
+#include "tools/fruxel_bench.h"
 
 namespace gtforge {
 
@@ -95,6 +97,7 @@ void AddBenchCommand(CLI::App& app, int& exit_code) {
   render->add_option("--repeats", args->repeats, "timed repetitions (the median is reported)")->check(CLI::PositiveNumber);
   render->add_option("--frames", args->frames, "frames written for the frames/s figure")->check(CLI::PositiveNumber);
   render->callback([args, &exit_code] { exit_code = BenchRender(args->spec, args->threads, args->repeats, args->frames); });
+  AddFruxelBench(*bench, exit_code);
 }
 
 }  // namespace gtforge

@@ -114,8 +114,8 @@ int BenchFruxel(const std::string& spec_path, int threads, int repeats, int res,
 
 }  // namespace
 
-void AddFruxelBench(CLI::App& fruxel, int& exit_code) {
-  auto* cmd = fruxel.add_subcommand("bench", "Fruxel volumes/s (all-hits slicing, with and without writing) vs one "
+void AddFruxelBench(CLI::App& bench, int& exit_code) {
+  auto* cmd = bench.add_subcommand("fruxel", "Fruxel volumes/s (all-hits slicing, with and without writing) vs one "
                                               "Embree parity ray per cell (Open3D compute_occupancy) on the sample scene");
   struct Args {
     std::string spec = "samples/scene.json";

@@ -13,6 +13,7 @@
 #include "formats/dataset_paths.h"
 #include "formats/mesh_io.h"
 #include "formats/npy.h"
+#include "formats/npz.h"
 
 namespace gtforge {
 
@@ -101,7 +102,7 @@ nlohmann::json SceneFruxelJson(const FruxelDatasetOptions& o, const FruxelGrid& 
           {"layout", "(H, W, D) C order; slice 0 nearest, slice k covers camera depth "
                      "[z_near + k s, z_near + (k + 1) s); column (i, j) is the ray through image "
                      "pixel (f i + (f - 1) / 2, f j + (f - 1) / 2), OpenCV pixel centres"},
-          {"files", "fruxel/{im_id:06d}.npy"}};
+          {"files", o.npz ? "fruxel/{im_id:06d}.npz (member 'fruxel')" : "fruxel/{im_id:06d}.npy"}};
 }
 
 std::string OccupancyBytes(const FruxelVolume& v) {
@@ -123,13 +124,29 @@ const char* LabelsName(FruxelLabels labels) {
   return "";
 }
 
-FruxelDatasetSummary RunFruxelDataset(const FruxelDatasetOptions& o) {
-  const auto start = std::chrono::steady_clock::now();
+void CheckFruxelDatasetOptions(const FruxelDatasetOptions& o, const PinholeCamera& image) {
   if (!o.scene_output && o.zgan_dir.empty())
     throw std::invalid_argument("fruxel: nothing to write (scene output off and no --zgan folder)");
+  FruxelGrid g;
+  g.z_near = o.z_near;
+  g.z_far = o.z_far;
+  g.slices = o.slices;
+  g.downsample = o.downsample;
+  g.camera = image;
+  g.Check();
+  const FruxelOptions& s = o.slicer;
+  if (s.rule == FruxelOptions::Rule::kSupersample && (s.samples < 1 || s.samples > 16))
+    throw std::invalid_argument("fruxel: samples must be in [1, 16] (got " + std::to_string(s.samples) + ")");
+  if (s.store_fraction && (s.rule != FruxelOptions::Rule::kSupersample || s.labels != FruxelLabels::kOccupancy))
+    throw std::invalid_argument("fruxel: fractions need the supersample rule and occupancy labels");
+}
+
+FruxelDatasetSummary RunFruxelDataset(const FruxelDatasetOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
   if (!fs::is_directory(o.dataset)) throw std::runtime_error(o.dataset.string() + ": not a dataset folder");
   const DatasetPaths paths(o.dataset, DatasetLayout::kBop);
   const BopCamera camera = ReadBopCamera(paths.CameraPath());
+  CheckFruxelDatasetOptions(o, camera.camera);
   std::vector<SceneJob> jobs = FindScenes(o, camera.camera);
 
   // Models used by any frame, checked for closure.
@@ -201,13 +218,18 @@ FruxelDatasetSummary RunFruxelDataset(const FruxelDatasetOptions& o) {
       const std::vector<size_t> shape{size_t(grid.height()), size_t(grid.width()), size_t(grid.slices)};
       const std::string stem = PadId(im_id, 6);
       if (o.scene_output) {
+        std::string b;
         if (wide) {
-          WriteNpy(job.dir / "fruxel" / (stem + ".npy"), NpyDtype::kU2, shape, vol.labels.data(), vol.labels.size() * 2);
+          b.assign(reinterpret_cast<const char*>(vol.labels.data()), vol.labels.size() * 2);
         } else {
-          std::string b(vol.labels.size(), '\0');
+          b.assign(vol.labels.size(), '\0');
           for (size_t c = 0; c < b.size(); ++c) b[c] = static_cast<char>(vol.labels[c]);
-          WriteNpy(job.dir / "fruxel" / (stem + ".npy"), NpyDtype::kU1, shape, b.data(), b.size());
         }
+        const NpyDtype dtype = wide ? NpyDtype::kU2 : NpyDtype::kU1;
+        if (o.npz)
+          WriteNpz(job.dir / "fruxel" / (stem + ".npz"), "fruxel", dtype, shape, b.data(), b.size());
+        else
+          WriteNpy(job.dir / "fruxel" / (stem + ".npy"), dtype, shape, b.data(), b.size());
       }
       if (!o.zgan_dir.empty()) {
         const std::string name = job.split + "_" + PadId(job.scene.scene_id, 6) + "_" + stem;

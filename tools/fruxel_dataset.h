@@ -6,7 +6,8 @@
 // Output (either or both):
 // - scene folders: {scene}/fruxel/{im_id:06d}.npy, shape (H, W, D), '|u1' for occupancy and
 //   fractions, '<u2' for instance (gt_id + 1) and class (obj_id) labels; {scene}/scene_fruxel.json
-//   with the grid parameters.
+//   with the grid parameters; with npz, fruxel/{im_id:06d}.npz instead (a zip with one deflated
+//   member 'fruxel.npy': numpy.load(f)['fruxel']).
 // - Z-GAN layout in zgan_dir: ColorImages/<name>.<png|jpg> (the frame's rgb file, copied) and
 //   FruxelModels/<name>.npy ('|u1', 0/1 occupancy, shape (H, W, D)); <name> is
 //   {split}_{scene_id:06d}_{im_id:06d}.
@@ -33,6 +34,7 @@ struct FruxelDatasetOptions {
   bool overwrite = false;
   bool open_mesh_drop = false;        // slice open meshes anyway (unclosed intervals dropped)
   bool quiet = false;
+  bool npz = false;                   // scene output as .npz (deflate) instead of .npy
 };
 
 struct FruxelDatasetSummary {
@@ -44,6 +46,11 @@ struct FruxelDatasetSummary {
 // Runs the whole dataset; throws std::runtime_error / std::invalid_argument (one line, naming the
 // file or parameter) before anything is written when the input is bad.
 FruxelDatasetSummary RunFruxelDataset(const FruxelDatasetOptions& options);
+
+// The grid for `image` (near, far, slices, downsample dividing the image size) and the slicer
+// options (samples in [1, 16], fraction only with supersampled occupancy), without touching any
+// file; throws std::invalid_argument naming the parameter. RunFruxelDataset checks them too.
+void CheckFruxelDatasetOptions(const FruxelDatasetOptions& options, const PinholeCamera& image);
 
 // The parameter names used on the command line and in scene_fruxel.json.
 const char* LabelsName(FruxelLabels labels);

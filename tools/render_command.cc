@@ -1,11 +1,14 @@
-// gtforge render SPEC -o OUT: a synthetic BOP dataset from a scene spec.
+// gtforge render SPEC -o OUT: a synthetic BOP dataset from a scene spec; with --fruxel, the
+// fruxel dataset pass (tools/fruxel_dataset.h) then runs on the written dataset.
 #include <cstdio>
 #include <iostream>
 
+#include "annotate/mesh_closure.h"
 #include "formats/scene_spec_json.h"
 #include "libdata/parallel.h"
 #include "tools/cli.h"
 #include "tools/dataset_generator.h"
+#include "tools/fruxel_cli.h"
 
 namespace gtforge {
 
@@ -19,14 +22,17 @@ void AddRenderCommand(CLI::App& app, int& exit_code) {
       "  gtforge render samples/scene.json -o out/demo\n"
       "  gtforge render samples/scene.json -o out/demo --resume      # after an interruption\n"
       "  gtforge render samples/scene.json -o out/sixd --layout sixd  # SIXD 2017 YAML layout\n"
+      "  gtforge render samples/scene.json -o out/demo --fruxel --fruxel-slices 64 --fruxel-zgan out/zgan\n"
       "Exit codes: 0 ok, 1 bad input or runtime error (nothing partial is written), 2 usage error.");
   struct Args {
     std::string spec, output, layout = "bop", rgb_format = "png";
     int threads = DefaultThreadCount();
     bool resume = false, overwrite = false, quiet = false;
     int stop_after = -1;
+    bool fruxel = false;
   };
   auto args = std::make_shared<Args>();
+  auto fruxel = std::make_shared<FruxelCliArgs>();
   cmd->add_option("spec", args->spec, "scene spec JSON (see samples/scene.json)")->required()->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", args->output, "dataset folder to create")->required();
   cmd->add_option("--layout", args->layout, "bop (BOP19 scene-wise) or sixd (SIXD 2017, YAML)")
@@ -39,9 +45,42 @@ void AddRenderCommand(CLI::App& app, int& exit_code) {
   cmd->add_flag("-q,--quiet", args->quiet, "no progress output");
   cmd->add_option("--stop-after-frames", args->stop_after,
                   "testing aid: stop (exit 75) after writing N frames, as if killed")->group("");
-  cmd->callback([args, &exit_code] {
+  cmd->add_flag("--fruxel", args->fruxel,
+                "after the dataset is written, compute fruxel volumes for every frame (as `gtforge fruxel OUT` with the "
+                "--fruxel-* options below); the fruxel parameters and models are checked before anything is rendered");
+  auto* fruxel_group = cmd->add_option_group("Fruxel pass", "with --fruxel: the options of `gtforge fruxel`");
+  AddFruxelCliOptions(fruxel_group, fruxel, "--fruxel-");
+  cmd->callback([args, fruxel, fruxel_group, &exit_code] {
     const SceneSpec spec = ParseSceneSpec(args->spec);
     const DatasetGenerator generator(spec);
+    FruxelDatasetOptions fo;
+    if (!args->fruxel) {
+      for (const CLI::Option* opt : fruxel_group->get_options())
+        if (opt->count()) throw std::invalid_argument(opt->get_name() + " needs --fruxel");
+    } else {
+      if (args->layout != "bop") throw std::invalid_argument("--fruxel needs --layout bop (the fruxel pass reads BOP datasets)");
+      fo = ToFruxelDatasetOptions(*fruxel, "--fruxel-");
+      fo.dataset = args->output;
+      fo.slicer.threads = args->threads;
+      fo.overwrite = args->overwrite || args->resume;
+      fo.quiet = args->quiet;
+      try {
+        CheckFruxelDatasetOptions(fo, spec.camera);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string("--fruxel: ") + e.what());
+      }
+      if (!fo.zgan_dir.empty() && !fo.overwrite)
+        for (const char* sub : {"FruxelModels", "ColorImages"})
+          if (std::filesystem::is_directory(fo.zgan_dir / sub) && !std::filesystem::is_empty(fo.zgan_dir / sub))
+            throw std::runtime_error((fo.zgan_dir / sub).string() + ": not empty (use --overwrite to replace it)");
+      // The models must bound a volume (or --fruxel-open-mesh drop), checked before rendering too.
+      for (size_t i = 0; i < spec.models.size() && !fo.open_mesh_drop; ++i) {
+        const MeshClosure c = CheckMeshClosure(generator.library().mesh(static_cast<int>(i)));
+        if (!c.bounds_volume)
+          throw std::runtime_error(spec.models[i].path + ": does not bound a volume (" + c.reason +
+                                   "); fruxels need closed, outward-oriented meshes (--fruxel-open-mesh drop slices it anyway)");
+      }
+    }
     GeneratorOptions o;
     o.output = args->output;
     o.layout = args->layout == "sixd" ? DatasetLayout::kSixd : DatasetLayout::kBop;
@@ -56,6 +95,11 @@ void AddRenderCommand(CLI::App& app, int& exit_code) {
                 "%zu triangles per scene at most, %.2f s (%.1f frames/s)\n",
                 args->output.c_str(), s.scenes, s.frames, s.frames_resumed, spec.models.size(),
                 s.annotations, s.triangles, s.seconds, s.frames / std::max(s.seconds, 1e-9));
+    if (args->fruxel) {
+      const FruxelDatasetSummary f = RunFruxelDataset(fo);
+      std::printf("fruxel: %d scene(s), %d frame(s), %lld rays (%lld unbalanced), %.2f s (%.1f volumes/s)\n", f.scenes,
+                  f.frames, f.rays, f.unbalanced_rays, f.seconds, f.frames / std::max(f.seconds, 1e-9));
+    }
     exit_code = 0;
   });
 }

@@ -1,0 +1,90 @@
+// gtforge render --fruxel: the fruxel pass runs on the dataset just written and gives the same
+// files as `gtforge fruxel` on it; bad fruxel parameters are refused before anything is rendered.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "formats/atomic_file.h"
+#include "formats/npy.h"
+#include "tests/test_util.h"
+
+namespace gtforge {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::CountFiles;
+using testing::RunGtforge;
+using testing::TempDir;
+
+// tests/render_dataset_test.cc's SmallSpec, 1 scene x 2 frames at 128 x 96.
+std::string SmallSpec() {
+  const std::string models = (testing::SourceDir() / "samples" / "models").string();
+  return R"({
+    "seed": 11, "scenes": 1, "frames_per_scene": 2,
+    "camera": {"K": [150, 0, 63.5, 0, 150, 47.5, 0, 0, 1], "width": 128, "height": 96},
+    "models": [{"obj_id": 1, "path": ")" + models + R"(/torus.ply"},
+               {"obj_id": 2, "path": ")" + models + R"(/box.obj"},
+               {"obj_id": 3, "path": ")" + models + R"(/sphere.ply"}],
+    "distractors": [{"path": ")" + models + R"(/cone.ply"}],
+    "placement": {"count": 4, "num_distractors": 1, "area": [0.35, 0.35]},
+    "cameras": {"type": "hemisphere", "distance": [0.45, 0.7], "elevation_deg": [25, 70]},
+    "lights": [{"position": [0.4, -0.3, 1.5], "intensity": 0.8}]
+  })";
+}
+
+std::string Q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+TEST(RenderFruxel, WritesTheFruxelPassAndMatchesGtforgeFruxel) {
+  TempDir dir;
+  WriteFileAtomic(dir / "spec.json", SmallSpec());
+  const std::string fruxel_args = "--near 0.1 --far 1.2 --slices 48 --downsample 4 --labels instance";
+  std::string render_args;
+  for (const std::string a : {"near 0.1", "far 1.2", "slices 48", "downsample 4", "labels instance"}) render_args += " --fruxel-" + a;
+  auto r = RunGtforge("render " + Q(dir / "spec.json") + " -o " + Q(dir / "out") + " -q -j 2 --fruxel" + render_args +
+                      " --fruxel-zgan " + Q(dir / "zgan"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("fruxel: 1 scene(s), 2 frame(s)"), std::string::npos) << r.output;
+  const fs::path scene = dir / "out" / "train_pbr" / "000000";
+  const auto json = nlohmann::json::parse(ReadFileBytes(scene / "scene_fruxel.json"));
+  EXPECT_EQ(json["slices"], 48);
+  EXPECT_EQ(json["labels"], "instance");
+  for (const char* im : {"000000", "000001"}) {
+    const NpyArray a = ReadNpy(scene / "fruxel" / (std::string(im) + ".npy"));
+    EXPECT_EQ(a.dtype, NpyDtype::kU2);
+    EXPECT_EQ(a.shape, (std::vector<size_t>{24, 32, 48}));
+    long long on = 0;
+    for (size_t c = 0; c < a.size(); ++c) on += a.data[2 * c] != 0;
+    EXPECT_GT(on, 100) << im;
+    EXPECT_TRUE(fs::exists(dir / "zgan" / "FruxelModels" / ("train_pbr_000000_" + std::string(im) + ".npy")));
+    EXPECT_TRUE(fs::exists(dir / "zgan" / "ColorImages" / ("train_pbr_000000_" + std::string(im) + ".png")));
+  }
+  // The same pass run by `gtforge fruxel` on the written dataset gives the same bytes.
+  const std::string first = ReadFileBytes(scene / "fruxel" / "000001.npy");
+  r = RunGtforge("fruxel " + Q(dir / "out") + " " + fruxel_args + " -q -j 1 --overwrite");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(ReadFileBytes(scene / "fruxel" / "000001.npy"), first);
+}
+
+TEST(RenderFruxel, BadFruxelParametersWriteNothing) {
+  TempDir dir;
+  WriteFileAtomic(dir / "spec.json", SmallSpec());
+  struct Case {
+    std::string args, expect;
+  };
+  for (const Case& c : {Case{"--fruxel --fruxel-downsample 5", "does not divide the image size 128x96"},
+                        Case{"--fruxel --fruxel-near 1 --fruxel-far 0.5", "less than far"},
+                        Case{"--fruxel --fruxel-slices 0", "slices must be >= 1"},
+                        Case{"--fruxel --fruxel-fraction", "--fruxel-fraction needs --fruxel-rule supersample"},
+                        Case{"--fruxel --fruxel-zgan-only", "--fruxel-zgan-only needs --fruxel-zgan"},
+                        Case{"--fruxel --layout sixd", "--fruxel needs --layout bop"},
+                        Case{"--fruxel-slices 64", "--fruxel-slices needs --fruxel"}}) {
+    const auto r = RunGtforge("render " + Q(dir / "spec.json") + " -o " + Q(dir / "out") + " -q " + c.args);
+    EXPECT_EQ(r.exit_code, 1) << c.args << ": " << r.output;
+    EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.args << ": " << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << "one line: " << r.output;
+    EXPECT_FALSE(fs::exists(dir / "out")) << c.args << " wrote something";
+  }
+}
+
+}  // namespace
+}  // namespace gtforge
