@@ -32,6 +32,26 @@ double MedianSeconds(int repeats, const std::function<void()>& fn) {
   return t[t.size() / 2];
 }
 
+// Medians of a and b timed alternately, so drift (clock boost, other load) hits both alike.
+std::pair<double, double> MedianSecondsInterleaved(int repeats, const std::function<void()>& a,
+                                                   const std::function<void()>& b) {
+  std::vector<double> ta, tb;
+  auto time = [](const std::function<void()>& fn) {
+    const auto start = std::chrono::steady_clock::now();
+    fn();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  a();  // warm-up
+  b();
+  for (int i = 0; i < repeats; ++i) {
+    ta.push_back(time(a));
+    tb.push_back(time(b));
+  }
+  std::nth_element(ta.begin(), ta.begin() + ta.size() / 2, ta.end());
+  std::nth_element(tb.begin(), tb.begin() + tb.size() / 2, tb.end());
+  return {ta[ta.size() / 2], tb[tb.size() / 2]};
+}
+
 int BenchRender(const std::string& spec_path, int threads, int repeats, int frames) {
   SceneSpec spec = ParseSceneSpec(spec_path);
   const DatasetGenerator generator(spec);
@@ -44,15 +64,19 @@ int BenchRender(const std::string& spec_path, int threads, int repeats, int fram
               spec_path.c_str(), scene.triangle_count(), plan.instances.size(), cam.width, cam.height,
               threads, repeats);
 
-  auto raw = [&](int t) { return MedianSeconds(repeats, [&] { TraceRawPrimaryRays(scene, cam, pose, t); }); };
   RenderOptions gt_only;
   gt_only.rgb = false;
-  auto gt = [&](int t) {
-    gt_only.threads = t;
-    return MedianSeconds(repeats, [&] { RenderFrame(scene, cam, pose, gt_only); });
+  // Raw Embree and the GT pass on the same frame, at all threads and at one thread.
+  auto measure = [&](int t) {
+    return MedianSecondsInterleaved(
+        repeats, [&] { TraceRawPrimaryRays(scene, cam, pose, t); },
+        [&] {
+          gt_only.threads = t;
+          RenderFrame(scene, cam, pose, gt_only);
+        });
   };
-  const double raw_s = raw(threads), gt_s = gt(threads);
-  const double raw_1 = raw(1), gt_1 = gt(1);
+  const auto [raw_s, gt_s] = measure(threads);
+  const auto [raw_1, gt_1] = measure(1);
   std::printf("raw Embree primary rays (16-ray packets): %8.2f Mrays/s  (%.2f ms/frame)\n", rays / raw_s / 1e6, raw_s * 1e3);
   std::printf("gtforge depth+instance pass:              %8.2f Mrays/s  (%.2f ms/frame)\n", rays / gt_s / 1e6, gt_s * 1e3);
   std::printf("ratio GT pass / raw Embree:               %8.3f  (target >= 0.7)\n", raw_s / gt_s);
