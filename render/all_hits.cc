@@ -127,7 +127,7 @@ AllHitsScene::AllHitsScene(const RayScene& scene) : scene_(scene), impl_(std::ma
 AllHitsScene::~AllHitsScene() = default;
 
 void AllHitsScene::Query(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float tnear,
-                         float tfar, AllHits* out) const {
+                         float tfar, AllHits* out, const std::vector<bool>* open_instances) const {
   out->crossings.clear();
   out->intervals.clear();
   out->unbalanced_instances.clear();
@@ -153,11 +153,11 @@ void AllHitsScene::Query(const Eigen::Vector3f& origin, const Eigen::Vector3f& d
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(impl_->scene.get(), &ctx.base, &rh);
-  BuildInsideIntervals(out);
+  BuildInsideIntervals(out, open_instances);
   for (auto& iv : out->intervals) iv.t_in = std::max(iv.t_in, tnear);
 }
 
-void BuildInsideIntervals(AllHits* hits) {
+void BuildInsideIntervals(AllHits* hits, const std::vector<bool>* open_instances) {
   auto& c = hits->crossings;
   std::sort(c.begin(), c.end(), [](const SurfaceCrossing& a, const SurfaceCrossing& b) {
     if (a.instance != b.instance) return a.instance < b.instance;
@@ -214,7 +214,8 @@ void BuildInsideIntervals(AllHits* hits) {
         if (count++ == 0) t_open = x.t;
       } else if (count > 0) {
         if (--count == 0) hits->intervals.push_back({t_open, x.t, inst});
-      } else if (first) {
+      } else if (first && !(open_instances && inst < static_cast<int>(open_instances->size()) &&
+                              (*open_instances)[inst])) {
         hits->intervals.push_back({0.f, x.t, inst});  // the origin is inside
       } else {
         unbalanced = true;

@@ -71,8 +71,11 @@ class AllHitsScene {
   ~AllHitsScene();
   const RayScene& ray_scene() const { return scene_; }
   // Every crossing of the ray origin + t direction, t in [tnear, tfar], and its intervals.
+  // Instances flagged in `open_instances` (meshes that bound no volume) never read a leading
+  // leaving crossing as "the origin is inside": a ray that enters through a hole would fill
+  // everything in front of the object otherwise.
   void Query(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float tnear,
-             float tfar, AllHits* out) const;
+             float tfar, AllHits* out, const std::vector<bool>* open_instances = nullptr) const;
 
   struct Impl;
 
@@ -83,6 +86,6 @@ class AllHitsScene {
 
 // Sorts and merges `hits->crossings` and fills intervals and unbalanced_instances (exposed for
 // tests; Query calls it).
-void BuildInsideIntervals(AllHits* hits);
+void BuildInsideIntervals(AllHits* hits, const std::vector<bool>* open_instances = nullptr);
 
 }  // namespace gtforge

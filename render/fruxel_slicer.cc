@@ -118,7 +118,7 @@ FruxelVolume SliceFruxels(const AllHitsScene& scene, const FruxelGrid& grid, con
       uint16_t* out = &vol.labels[grid.Index(i, j, 0)];
       auto trace = [&](double u, double v, uint16_t* column) {
         const Eigen::Vector3f dir = grid.camera.RayDirection(u, v).cast<float>();
-        scene.Query(Eigen::Vector3f::Zero(), dir, 0.f, inf, &hits);
+        scene.Query(Eigen::Vector3f::Zero(), dir, 0.f, inf, &hits, &o.open_instances);
         row_hits[j] += hits.raw_hits;
         for (int inst : hits.unbalanced_instances) ++row_unbalanced[j][inst];
         RayColumn(hits, grid, o, column);

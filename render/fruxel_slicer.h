@@ -36,6 +36,9 @@ struct FruxelOptions {
   // Label per RayScene instance for kInstance / kClass; 0 leaves the instance out. Empty:
   // instance index + 1 for kInstance (required for kClass).
   std::vector<uint16_t> instance_labels;
+  // Instances whose mesh bounds no volume (sliced with --open-mesh drop): unclosed crossings are
+  // dropped at both ends, the origin is never taken to be inside them (AllHitsScene::Query).
+  std::vector<bool> open_instances;
   int threads = 1;
 };
 

@@ -108,7 +108,7 @@ TEST(FruxelCommandTest, BadParametersAndExistingOutputWriteNothing) {
 
 TEST(FruxelCommandTest, OpenMeshIsRejectedByNameUnlessDropped) {
   const fs::path stl = testing::AssimpModelsDir() / "STL" / "sphereWithHole.stl";
-  if (!fs::exists(stl)) GTEST_SKIP() << stl << " not installed";
+  ASSERT_TRUE(fs::exists(stl)) << stl << ": scripts/install-deps.sh installs assimp-testmodels";
   TriangleMesh open = LoadMesh(stl);
   open.Translate(-(open.Min() + open.Max()) / 2);
   open.Scale(0.1f / (open.Max() - open.Min()).maxCoeff());
@@ -120,15 +120,40 @@ TEST(FruxelCommandTest, OpenMeshIsRejectedByNameUnlessDropped) {
   EXPECT_NE(r.output.find("obj_000001.ply"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("does not bound a volume (open"), std::string::npos) << r.output;
   EXPECT_EQ(CountFiles(dir.path()), before);
-  // --open-mesh drop: sliced anyway, with a warning; unclosed intervals are dropped, so every
-  // occupied cell is backed by an entering and a leaving crossing.
-  const auto d = RunGtforge("fruxel " + Q(dir.path()) + " --slices 16 --downsample 8 --labels class --open-mesh drop");
+  // --open-mesh drop: sliced anyway, with a warning; unclosed intervals are dropped. The result,
+  // checked against the ball the open sphere spans (frame 0: centre (-0.06, 0.01, 0.7) in the
+  // camera frame, radius r): no occupied cell lies outside the ball (up to half a cell), and
+  // the cells well inside it are filled except where rays pass through the hole.
+  const auto d = RunGtforge("fruxel " + Q(dir.path()) + " --near 0.3 --far 1.1 --slices 80 --downsample 4 "
+                            "--labels class --open-mesh drop");
   ASSERT_EQ(d.exit_code, 0) << d.output;
   EXPECT_NE(d.output.find("warning"), std::string::npos) << d.output;
   const NpyArray a = ReadNpy(dir / "train" / "000000" / "fruxel" / "000000.npy");
-  long long open_cells = 0;
-  for (size_t c = 0; c < a.size(); ++c) open_cells += uint8_t(a.data[2 * c]) == 1;
-  EXPECT_GT(open_cells, 0) << "the open sphere still fills the columns that cross it twice";
+  ASSERT_EQ(a.shape, (std::vector<size_t>{30, 40, 80}));
+  const double radius = 0.5 * (open.Max() - open.Min()).maxCoeff(), s_z = 0.8 / 80;
+  const Eigen::Vector3d centre(-0.06, 0.01, 0.7);
+  long long outside = 0, inner = 0, inner_filled = 0, occupied = 0;
+  for (size_t row = 0; row < 30; ++row) {
+    for (size_t col = 0; col < 40; ++col) {
+      for (size_t k = 0; k < 80; ++k) {
+        const size_t c = (row * 40 + col) * 80 + k;
+        const bool on = (uint8_t(a.data[2 * c]) | uint8_t(a.data[2 * c + 1]) << 8) == 1;
+        const double z = 0.3 + (k + 0.5) * s_z;
+        const Eigen::Vector3d p((4.0 * col + 1.5 - 79.5) / 200 * z, (4.0 * row + 1.5 - 59.5) / 200 * z, z);
+        const double dist = (p - centre).norm(), half_cell = 0.5 * std::sqrt(s_z * s_z + 2 * std::pow(4 * z / 200, 2));
+        occupied += on;
+        if (on && dist > radius + half_cell) ++outside;
+        if (dist < radius - 2 * half_cell) {
+          ++inner;
+          inner_filled += on;
+        }
+      }
+    }
+  }
+  EXPECT_GT(occupied, 0);
+  EXPECT_EQ(outside, 0) << "cells outside the open sphere's ball";
+  ASSERT_GT(inner, 30);
+  EXPECT_GT(double(inner_filled) / inner, 0.7) << inner_filled << " of " << inner << " inner cells";
 }
 
 TEST(FruxelCommandTest, ConvertToDepthAndSilhouette) {

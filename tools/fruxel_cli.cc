@@ -24,7 +24,8 @@ void AddFruxelCliOptions(CLI::App* cmd, const std::shared_ptr<FruxelCliArgs>& a,
                                    "instead of .npy (the Z-GAN layout stays .npy)");
   cmd->add_option(p + "open-mesh", a->open_mesh,
                   "error (default): a model that does not bound a volume is an error; drop: slice it anyway, "
-                  "dropping entering crossings that no leaving crossing closes (under-fills behind holes)")
+                  "dropping crossings that do not pair up: an entering one no leaving one closes, or a leaving one "
+                  "no entering one opens (under-fills where rays pass through holes)")
       ->check(CLI::IsMember({"error", "drop"}));
 }
 

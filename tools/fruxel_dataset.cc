@@ -152,6 +152,7 @@ FruxelDatasetSummary RunFruxelDataset(const FruxelDatasetOptions& o) {
   // Models used by any frame, checked for closure.
   std::map<int, int> mesh_of_obj;
   std::vector<TriangleMesh> meshes;
+  std::vector<bool> mesh_is_open;
   for (const SceneJob& job : jobs)
     for (const auto& [im_id, poses] : job.scene.gt)
       for (const GtPose& p : poses) {
@@ -171,6 +172,7 @@ FruxelDatasetSummary RunFruxelDataset(const FruxelDatasetOptions& o) {
                        c.reason.c_str());
         mesh_of_obj[p.obj_id] = static_cast<int>(meshes.size());
         meshes.push_back(std::move(m));
+        mesh_is_open.push_back(!c.bounds_volume);
       }
 
   // Existing outputs.
@@ -198,8 +200,10 @@ FruxelDatasetSummary RunFruxelDataset(const FruxelDatasetOptions& o) {
       std::vector<MeshInstance> instances;
       FruxelOptions so = o.slicer;
       so.instance_labels.clear();
+      so.open_instances.clear();
       for (size_t g = 0; g < poses.size(); ++g) {
         instances.push_back({mesh_of_obj.at(poses[g].obj_id), poses[g].cam_from_model});
+        so.open_instances.push_back(mesh_is_open[instances.back().mesh]);
         so.instance_labels.push_back(static_cast<uint16_t>(
             so.labels == FruxelLabels::kClass ? poses[g].obj_id : so.labels == FruxelLabels::kInstance ? g + 1 : 1));
       }
