@@ -362,7 +362,7 @@ json.dump(out, open(sys.argv[2], "w"))
 )PY";
 
 TEST(DetectionEvalTest, BitIdenticalToNumpyReimplementation) {
-  if (std::system("/usr/bin/python3 -c 'import numpy' >/dev/null 2>&1") != 0) GTEST_SKIP() << "no numpy";
+  ASSERT_EQ(std::system("/usr/bin/python3 -c 'import numpy' >/dev/null 2>&1"), 0) << "Debian's python3-numpy (scripts/install-deps.sh)";
   testing::TempDir dir;
   std::mt19937 rng(4242);
   // Larger scenes so that classes have > 128 predictions (numpy's pairwise blocks).

@@ -74,10 +74,7 @@ TEST(FruxelCommandTest, WritesSceneFilesAndZganLayout) {
   EXPECT_EQ(z.dtype, NpyDtype::kU1);
   EXPECT_EQ(z.shape, (std::vector<size_t>{30, 40, 32}));
   EXPECT_TRUE(fs::exists(dir / "zgan" / "ColorImages" / "train_000000_000001.png"));
-  if (!HaveNumpy()) {
-    std::printf("python3 numpy not installed: NumPy load not checked (header bytes are, in npy_test)\n");
-    return;
-  }
+  ASSERT_TRUE(HaveNumpy()) << "Debian's python3-numpy (scripts/install-deps.sh)";
   const std::string py = "/usr/bin/python3 -c \"import numpy as np; a = np.load('" +
                          (dir / "zgan" / "FruxelModels" / "train_000000_000001.npy").string() +
                          "'); assert a.dtype == np.uint8 and a.shape == (30, 40, 32) and set(np.unique(a)) == {0, 1}\"";

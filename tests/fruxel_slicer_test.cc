@@ -217,7 +217,7 @@ TEST(FruxelSlicerTest, RejectsBadGrids) {
 
 TEST(FruxelSlicerTest, OpenMeshIsReportedByName) {
   const auto path = testing::AssimpModelsDir() / "STL" / "sphereWithHole.stl";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not installed";
+  ASSERT_TRUE(std::filesystem::exists(path)) << path << ": scripts/install-deps.sh installs assimp-testmodels";
   const TriangleMesh m = LoadMesh(path);
   const MeshClosure c = CheckMeshClosure(m);
   EXPECT_FALSE(c.bounds_volume);

@@ -91,7 +91,7 @@ TEST(SceneSpec, SampleInTreeParsesWhenModelsArePresent) {
   const fs::path spec = testing::SourceDir() / "samples" / "scene.json";
   const json sample = json::parse(std::ifstream(spec));
   for (const auto& m : sample["models"])
-    if (!fs::exists(spec.parent_path() / m["path"].get<std::string>())) GTEST_SKIP() << "sample meshes missing";
+    ASSERT_TRUE(fs::exists(spec.parent_path() / m["path"].get<std::string>())) << "sample meshes missing";
   EXPECT_EQ(ParseSceneSpec(spec).models.size(), 3u);
 }
 
