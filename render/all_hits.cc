@@ -46,27 +46,6 @@ void RecordAndReject(const RTCFilterFunctionNArguments* args) {
 const RTCSceneFlags kFlags =
     static_cast<RTCSceneFlags>(RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
 
-embree::Scene BuildPrototype(RTCDevice device, const TriangleMesh& mesh) {
-  embree::Geometry geom(rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE));
-  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom.get(), RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                        3 * sizeof(float), mesh.vertices.size()));
-  auto* f = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom.get(), RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                           3 * sizeof(unsigned), mesh.faces.size()));
-  embree::CheckDevice(device, "allocating buffers for " + mesh.name);
-  for (size_t i = 0; i < mesh.vertices.size(); ++i)
-    for (int k = 0; k < 3; ++k) v[3 * i + k] = mesh.vertices[i][k];
-  for (size_t i = 0; i < mesh.faces.size(); ++i)
-    for (int k = 0; k < 3; ++k) f[3 * i + k] = static_cast<unsigned>(mesh.faces[i][k]);
-  rtcCommitGeometry(geom.get());
-  embree::Scene scene(rtcNewScene(device));
-  rtcSetSceneFlags(scene.get(), kFlags);
-  rtcSetSceneBuildQuality(scene.get(), RTC_BUILD_QUALITY_HIGH);
-  rtcAttachGeometryByID(scene.get(), geom.get(), 0);
-  rtcCommitScene(scene.get());
-  embree::CheckDevice(device, "building the all-hits BVH of " + mesh.name);
-  return scene;
-}
-
 }  // namespace
 
 // Embree scenes hold a reference to their device, so the prototypes outlive the MeshLibrary safely.
@@ -76,7 +55,7 @@ struct AllHitsLibrary::Impl {
 
 AllHitsLibrary::AllHitsLibrary(const MeshLibrary& library) : impl_(std::make_shared<Impl>()) {
   const MeshLibrary::Impl& lib = library.impl();
-  for (const TriangleMesh& m : lib.meshes) impl_->prototypes.push_back(BuildPrototype(lib.device.get(), m));
+  for (const TriangleMesh& m : lib.meshes) impl_->prototypes.push_back(BuildPrototypeScene(lib.device.get(), m, kFlags));
 }
 
 AllHitsLibrary::~AllHitsLibrary() = default;
@@ -89,21 +68,7 @@ struct AllHitsScene::Impl {
 namespace {
 
 embree::Scene BuildFilteredScene(const AllHitsLibrary::Impl& lib, const RayScene::Impl& s) {
-  RTCDevice device = s.library->device.get();
-  embree::Scene scene(rtcNewScene(device));
-  rtcSetSceneFlags(scene.get(), kFlags);
-  for (size_t i = 0; i < s.instances.size(); ++i) {
-    if (!s.enabled.empty() && !s.enabled[i]) continue;
-    embree::Geometry geom(rtcNewGeometry(device, RTC_GEOMETRY_TYPE_INSTANCE));
-    rtcSetGeometryInstancedScene(geom.get(), lib.prototypes.at(s.instances[i].mesh).get());
-    const Eigen::Matrix4f m = s.instances[i].world_from_model.Matrix().cast<float>();
-    rtcSetGeometryTransform(geom.get(), 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, m.data());
-    rtcCommitGeometry(geom.get());
-    rtcAttachGeometryByID(scene.get(), geom.get(), static_cast<unsigned>(i));
-  }
-  rtcCommitScene(scene.get());
-  embree::CheckDevice(device, "building the all-hits scene");
-  return scene;
+  return BuildInstanceScene(s.library->device.get(), lib.prototypes, s.instances, s.enabled, kFlags);
 }
 
 }  // namespace
@@ -119,7 +84,7 @@ AllHitsScene::AllHitsScene(const AllHitsLibrary& library, const RayScene& scene)
 AllHitsScene::AllHitsScene(const RayScene& scene) : scene_(scene), impl_(std::make_unique<Impl>()) {
   auto lib = std::make_shared<AllHitsLibrary::Impl>();
   const MeshLibrary::Impl& ml = *scene.impl().library;
-  for (const TriangleMesh& m : ml.meshes) lib->prototypes.push_back(BuildPrototype(ml.device.get(), m));
+  for (const TriangleMesh& m : ml.meshes) lib->prototypes.push_back(BuildPrototypeScene(ml.device.get(), m, kFlags));
   impl_->library = lib;
   impl_->scene = BuildFilteredScene(*lib, scene.impl());
 }

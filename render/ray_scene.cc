@@ -23,29 +23,6 @@ std::vector<Eigen::Vector3f> AreaWeightedNormals(const TriangleMesh& m) {
   return n;
 }
 
-embree::Scene BuildPrototype(RTCDevice device, const TriangleMesh& mesh) {
-  embree::Geometry geom(rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE));
-  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom.get(), RTC_BUFFER_TYPE_VERTEX, 0,
-                                                        RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-                                                        mesh.vertices.size()));
-  auto* f = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom.get(), RTC_BUFFER_TYPE_INDEX, 0,
-                                                           RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
-                                                           mesh.faces.size()));
-  embree::CheckDevice(device, "allocating buffers for " + mesh.name);
-  for (size_t i = 0; i < mesh.vertices.size(); ++i)
-    for (int k = 0; k < 3; ++k) v[3 * i + k] = mesh.vertices[i][k];
-  for (size_t i = 0; i < mesh.faces.size(); ++i)
-    for (int k = 0; k < 3; ++k) f[3 * i + k] = static_cast<unsigned>(mesh.faces[i][k]);
-  rtcCommitGeometry(geom.get());
-  embree::Scene scene(rtcNewScene(device));
-  rtcSetSceneFlags(scene.get(), RTC_SCENE_FLAG_ROBUST);
-  rtcSetSceneBuildQuality(scene.get(), RTC_BUILD_QUALITY_HIGH);
-  rtcAttachGeometryByID(scene.get(), geom.get(), 0);
-  rtcCommitScene(scene.get());
-  embree::CheckDevice(device, "building the BVH of " + mesh.name);
-  return scene;
-}
-
 }  // namespace
 
 MeshLibrary::MeshLibrary(std::vector<TriangleMesh> meshes) : impl_(std::make_shared<Impl>()) {
@@ -54,7 +31,7 @@ MeshLibrary::MeshLibrary(std::vector<TriangleMesh> meshes) : impl_(std::make_sha
   impl_->meshes = std::move(meshes);
   for (const auto& m : impl_->meshes) {
     impl_->normals.push_back(AreaWeightedNormals(m));
-    impl_->prototypes.push_back(BuildPrototype(impl_->device.get(), m));
+    impl_->prototypes.push_back(BuildPrototypeScene(impl_->device.get(), m, RTC_SCENE_FLAG_ROBUST));
   }
 }
 
@@ -70,19 +47,41 @@ size_t MeshLibrary::triangle_count() const {
   return n;
 }
 
-embree::Scene BuildInstanceScene(const MeshLibrary::Impl& library,
-                                 const std::vector<MeshInstance>& instances,
-                                 const std::vector<bool>& enabled) {
-  RTCDevice device = library.device.get();
+embree::Scene BuildPrototypeScene(RTCDevice device, const TriangleMesh& mesh, RTCSceneFlags flags) {
+  embree::Geometry geom(rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE));
+  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom.get(), RTC_BUFFER_TYPE_VERTEX, 0,
+                                                        RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                        mesh.vertices.size()));
+  auto* f = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom.get(), RTC_BUFFER_TYPE_INDEX, 0,
+                                                           RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
+                                                           mesh.faces.size()));
+  embree::CheckDevice(device, "allocating buffers for " + mesh.name);
+  for (size_t i = 0; i < mesh.vertices.size(); ++i)
+    for (int k = 0; k < 3; ++k) v[3 * i + k] = mesh.vertices[i][k];
+  for (size_t i = 0; i < mesh.faces.size(); ++i)
+    for (int k = 0; k < 3; ++k) f[3 * i + k] = static_cast<unsigned>(mesh.faces[i][k]);
+  rtcCommitGeometry(geom.get());
   embree::Scene scene(rtcNewScene(device));
-  rtcSetSceneFlags(scene.get(), RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneFlags(scene.get(), flags);
+  rtcSetSceneBuildQuality(scene.get(), RTC_BUILD_QUALITY_HIGH);
+  rtcAttachGeometryByID(scene.get(), geom.get(), 0);
+  rtcCommitScene(scene.get());
+  embree::CheckDevice(device, "building the BVH of " + mesh.name);
+  return scene;
+}
+
+embree::Scene BuildInstanceScene(RTCDevice device, const std::vector<embree::Scene>& prototypes,
+                                 const std::vector<MeshInstance>& instances,
+                                 const std::vector<bool>& enabled, RTCSceneFlags flags) {
+  embree::Scene scene(rtcNewScene(device));
+  rtcSetSceneFlags(scene.get(), flags);
   for (size_t i = 0; i < instances.size(); ++i) {
     if (!enabled.empty() && !enabled[i]) continue;
     const MeshInstance& inst = instances[i];
-    if (inst.mesh < 0 || inst.mesh >= static_cast<int>(library.prototypes.size()))
+    if (inst.mesh < 0 || inst.mesh >= static_cast<int>(prototypes.size()))
       throw std::out_of_range("RayScene: instance " + std::to_string(i) + " names no mesh");
     embree::Geometry geom(rtcNewGeometry(device, RTC_GEOMETRY_TYPE_INSTANCE));
-    rtcSetGeometryInstancedScene(geom.get(), library.prototypes[inst.mesh].get());
+    rtcSetGeometryInstancedScene(geom.get(), prototypes[inst.mesh].get());
     const Eigen::Matrix4f m = inst.world_from_model.Matrix().cast<float>();  // column-major
     rtcSetGeometryTransform(geom.get(), 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, m.data());
     rtcCommitGeometry(geom.get());
@@ -100,7 +99,8 @@ RayScene::RayScene(const MeshLibrary& library, std::vector<MeshInstance> instanc
   for (const auto& inst : impl_->instances) {
     impl_->normal_to_world.push_back(inst.world_from_model.rotation.cast<float>());
   }
-  impl_->scene = BuildInstanceScene(*impl_->library, impl_->instances, {});
+  impl_->scene = BuildInstanceScene(impl_->library->device.get(), impl_->library->prototypes,
+                                    impl_->instances, {}, RTC_SCENE_FLAG_ROBUST);
   for (const auto& inst : impl_->instances) impl_->triangles += library.mesh(inst.mesh).faces.size();
 }
 
@@ -110,7 +110,8 @@ RayScene RayScene::Only(int instance) const {
   auto only = std::make_shared<Impl>(*impl_);
   std::vector<bool> enabled(impl_->instances.size(), false);
   enabled.at(instance) = true;
-  only->scene = BuildInstanceScene(*impl_->library, impl_->instances, enabled);
+  only->scene = BuildInstanceScene(impl_->library->device.get(), impl_->library->prototypes,
+                                   impl_->instances, enabled, RTC_SCENE_FLAG_ROBUST);
   only->enabled = enabled;
   only->triangles = impl_->library->meshes[impl_->instances[instance].mesh].faces.size();
   return RayScene(only);

@@ -22,10 +22,13 @@ struct RayScene::Impl {
   size_t triangles = 0;
 };
 
-// Builds the top-level scene over `instances` of `library`, marking only `enabled` ones
-// (all when empty).
-embree::Scene BuildInstanceScene(const MeshLibrary::Impl& library,
+// A scene holding `mesh` as its one triangle geometry (geomID 0), built with `flags`.
+embree::Scene BuildPrototypeScene(RTCDevice device, const TriangleMesh& mesh, RTCSceneFlags flags);
+
+// The top-level scene over `instances` of `prototypes` (instance i gets geomID i), holding only
+// the `enabled` ones (all when empty), built with `flags`.
+embree::Scene BuildInstanceScene(RTCDevice device, const std::vector<embree::Scene>& prototypes,
                                  const std::vector<MeshInstance>& instances,
-                                 const std::vector<bool>& enabled);
+                                 const std::vector<bool>& enabled, RTCSceneFlags flags);
 
 }  // namespace gtforge
