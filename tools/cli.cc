@@ -12,6 +12,7 @@ int RunCli(int argc, char** argv) {
   app.set_version_flag("--version", "gtforge 0.1.0");
   int exit_code = 0;
   AddRenderCommand(app, exit_code);
+  AddScannetCommand(app, exit_code);
   AddFruxelCommand(app, exit_code);
   AddBenchCommand(app, exit_code);
   AddEvalCommand(app, exit_code);  // after AddBenchCommand: it adds `bench eval-det`

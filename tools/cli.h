@@ -18,5 +18,6 @@ void AddBenchCommand(CLI::App& app, int& exit_code);
 void AddEvalCommand(CLI::App& app, int& exit_code);  // after AddBenchCommand: adds bench eval-det
 void AddKeypointsCommand(CLI::App& app, int& exit_code);  // after AddBenchCommand: adds bench keypoints
 void AddExportCommand(CLI::App& app, int& exit_code);
+void AddScannetCommand(CLI::App& app, int& exit_code);
 
 }  // namespace gtforge
