@@ -37,19 +37,6 @@ json Mat4Json(const Eigen::Matrix4d& m) {
 
 json IntArray(const std::array<int, 4>& v) { return json::array({v[0], v[1], v[2], v[3]}); }
 
-Eigen::Matrix3d ReadMat3(const JsonRef& ref) {
-  const std::vector<double> v = ref.Numbers(9);
-  Eigen::Matrix3d m;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) m(r, c) = v[r * 3 + c];
-  return m;
-}
-
-Eigen::Vector3d ReadVec3(const JsonRef& ref, double scale) {
-  const std::vector<double> v = ref.Numbers(3);
-  return Eigen::Vector3d(v[0], v[1], v[2]) * scale;
-}
-
 std::array<int, 4> ReadBox(const JsonRef& ref) {
   const std::vector<int> v = ref.Ints(4);
   return {v[0], v[1], v[2], v[3]};

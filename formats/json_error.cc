@@ -181,4 +181,17 @@ std::string FormatDouble(double v) {
   return nlohmann::json(v).dump();
 }
 
+Eigen::Matrix3d ReadMat3(const JsonRef& ref) {
+  const std::vector<double> v = ref.Numbers(9);
+  Eigen::Matrix3d m;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m(r, c) = v[r * 3 + c];
+  return m;
+}
+
+Eigen::Vector3d ReadVec3(const JsonRef& ref, double scale) {
+  const std::vector<double> v = ref.Numbers(3);
+  return Eigen::Vector3d(v[0], v[1], v[2]) * scale;
+}
+
 }  // namespace gtforge

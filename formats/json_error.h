@@ -2,6 +2,7 @@
 // was expected, e.g. `scene_gt.json: "3"[1].cam_R_m2c: expected 9 numbers, got 12`.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstddef>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -68,5 +69,10 @@ int ParseIdKey(const JsonRef& object, const std::string& key, const char* what);
 // Shortest decimal text that parses back to exactly `v`, as Python's repr() and nlohmann write it:
 // "1.0", "0.1", "1e-05", "-0.0". Throws std::invalid_argument for NaN and infinities.
 std::string FormatDouble(double v);
+
+// A row-major 3x3 matrix from 9 numbers (BOP cam_K, cam_R_*).
+Eigen::Matrix3d ReadMat3(const JsonRef& ref);
+// A 3-vector from 3 numbers, multiplied by `scale` (e.g. 1/1000 for millimetres to metres).
+Eigen::Vector3d ReadVec3(const JsonRef& ref, double scale);
 
 }  // namespace gtforge

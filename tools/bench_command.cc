@@ -12,6 +12,7 @@
 #include "formats/scene_spec_json.h"
 #include "libdata/parallel.h"
 #include "render/raw_trace.h"
+#include "tools/bench_timing.h"
 #include "tools/cli.h"
 #include "tools/dataset_generator.h"
 #include "tools/fruxel_bench.h"
@@ -19,38 +20,6 @@
 namespace gtforge {
 
 namespace {
-
-double MedianSeconds(int repeats, const std::function<void()>& fn) {
-  fn();  // warm-up
-  std::vector<double> t;
-  for (int i = 0; i < repeats; ++i) {
-    const auto a = std::chrono::steady_clock::now();
-    fn();
-    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
-  }
-  std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
-  return t[t.size() / 2];
-}
-
-// Medians of a and b timed alternately, so drift (clock boost, other load) hits both alike.
-std::pair<double, double> MedianSecondsInterleaved(int repeats, const std::function<void()>& a,
-                                                   const std::function<void()>& b) {
-  std::vector<double> ta, tb;
-  auto time = [](const std::function<void()>& fn) {
-    const auto start = std::chrono::steady_clock::now();
-    fn();
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  };
-  a();  // warm-up
-  b();
-  for (int i = 0; i < repeats; ++i) {
-    ta.push_back(time(a));
-    tb.push_back(time(b));
-  }
-  std::nth_element(ta.begin(), ta.begin() + ta.size() / 2, ta.end());
-  std::nth_element(tb.begin(), tb.begin() + tb.size() / 2, tb.end());
-  return {ta[ta.size() / 2], tb[tb.size() / 2]};
-}
 
 int BenchRender(const std::string& spec_path, int threads, int repeats, int frames) {
   SceneSpec spec = ParseSceneSpec(spec_path);

@@ -14,22 +14,11 @@
 #include "formats/detection_io.h"
 #include "libdata/parallel.h"
 #include "libdata/scannet_det_classes.h"
+#include "tools/bench_timing.h"
 
 namespace gtforge {
 
 namespace {
-
-double MedianSeconds(int repeats, const std::function<void()>& fn) {
-  fn();  // warm-up
-  std::vector<double> t;
-  for (int i = 0; i < repeats; ++i) {
-    const auto a = std::chrono::steady_clock::now();
-    fn();
-    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
-  }
-  std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
-  return t[t.size() / 2];
-}
 
 // ScanNet-val-like random scenes: `gt_per_scene` boxes, `preds` predictions of which a third
 // are jittered copies of GT boxes, the rest random; distinct scores.

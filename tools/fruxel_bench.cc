@@ -13,22 +13,12 @@
 #include "formats/scene_spec_json.h"
 #include "libdata/parallel.h"
 #include "render/fruxel_slicer.h"
+#include "tools/bench_timing.h"
 #include "tools/dataset_generator.h"
 
 namespace gtforge {
 
 namespace {
-
-double Seconds(const std::function<void()>& fn, int repeats) {
-  std::vector<double> t;
-  for (int i = 0; i < repeats; ++i) {
-    const auto a = std::chrono::steady_clock::now();
-    fn();
-    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
-  }
-  std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
-  return t[t.size() / 2];
-}
 
 // The baseline: one parity ray per cell centre, hits counted by repeated closest-hit queries.
 std::vector<uint16_t> ParityOccupancy(const RayScene& scene, const FruxelGrid& g, int threads) {
@@ -75,26 +65,26 @@ int BenchFruxel(const std::string& spec_path, int threads, int repeats, int res,
   o.threads = threads;
   o.z_test = FruxelOptions::ZTest::kMidpoint;  // the same cell-centre test as the parity baseline
   FruxelVolume vol;
-  const double slice_s = Seconds([&] { vol = SliceFruxels(all, grid, o); }, repeats);
+  const double slice_s = MedianSeconds(repeats, [&] { vol = SliceFruxels(all, grid, o); }, 0);
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("gtforge_fruxel_bench_" + std::to_string(::getpid()));
-  const double write_s = Seconds([&] {
+  const double write_s = MedianSeconds(repeats, [&] {
     const FruxelVolume v = SliceFruxels(all, grid, o);
     std::string b(v.labels.size(), '\0');
     for (size_t c = 0; c < b.size(); ++c) b[c] = static_cast<char>(v.labels[c]);
     WriteNpy(dir / "000000.npy", NpyDtype::kU1, {size_t(res), size_t(res), size_t(slices)}, b.data(), b.size());
-  }, repeats);
+  }, 0);
   std::filesystem::remove_all(dir);
-  const double query_s = Seconds([&] {
+  const double query_s = MedianSeconds(repeats, [&] {
     ParallelFor(grid.height(), threads, [&](int j) {
       AllHits hits;
       for (int i = 0; i < grid.width(); ++i)
         all.Query(Eigen::Vector3f::Zero(), grid.ColumnDirection(i, j).cast<float>(), 0.f,
                   std::numeric_limits<float>::infinity(), &hits);
     });
-  }, repeats);
+  }, 0);
   std::vector<uint16_t> parity;
-  const double parity_s = Seconds([&] { parity = ParityOccupancy(scene, grid, threads); }, std::max(1, repeats / 5));
+  const double parity_s = MedianSeconds(std::max(1, repeats / 5), [&] { parity = ParityOccupancy(scene, grid, threads); }, 0);
   long long agree = 0, occ = 0;
   for (size_t c = 0; c < parity.size(); ++c) {
     agree += (parity[c] != 0) == (vol.labels[c] != 0);

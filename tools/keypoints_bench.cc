@@ -10,21 +10,11 @@
 #include "annotate/keypoints.h"
 #include "libdata/mesh.h"
 #include "libdata/parallel.h"
+#include "tools/bench_timing.h"
 
 namespace gtforge {
 
 namespace {
-
-double MedianSeconds(int repeats, const std::function<void()>& fn) {
-  std::vector<double> t;
-  for (int i = 0; i < repeats; ++i) {
-    const auto a = std::chrono::steady_clock::now();
-    fn();
-    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
-  }
-  std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
-  return t[t.size() / 2];
-}
 
 // The textbook O(N*K^2) form: every step recomputes each point's distance to the centre and to
 // every chosen point. Same float arithmetic as annotate/keypoints.cc.
@@ -58,8 +48,8 @@ int BenchKeypoints(int k, int rings, int threads, int repeats) {
   const std::vector<Eigen::Vector3f>& pts = sphere.vertices;
   std::printf("mesh: UV sphere, %zu vertices; K = %d; median of %d\n", pts.size(), k, repeats);
   std::vector<int> fast1, fastn, brute;
-  const double t1 = MedianSeconds(repeats, [&] { fast1 = FarthestPointSampling(pts, k, 1); });
-  const double tn = MedianSeconds(repeats, [&] { fastn = FarthestPointSampling(pts, k, threads); });
+  const double t1 = MedianSeconds(repeats, [&] { fast1 = FarthestPointSampling(pts, k, 1); }, 0);
+  const double tn = MedianSeconds(repeats, [&] { fastn = FarthestPointSampling(pts, k, threads); }, 0);
   const double tb = MedianSeconds(1, [&] { brute = BruteForceFps(pts, k); });
   std::printf("gtforge FPS O(N*K), 1 thread:     %9.2f ms\n", t1 * 1e3);
   std::printf("gtforge FPS O(N*K), %2d threads:   %9.2f ms\n", threads, tn * 1e3);
