@@ -130,7 +130,10 @@ void WriteBopCamera(const fs::path& path, const BopCamera& camera) {
 
 BopCamera ReadBopCamera(const fs::path& path) {
   const json doc = ParseJsonFile(path);
-  const JsonRef root(doc, path.string());
+  return ReadCameraFields(JsonRef(doc, path.string()));
+}
+
+BopCamera ReadCameraFields(const JsonRef& root) {
   BopCamera out;
   out.camera.cx = root["cx"].Number();
   out.camera.cy = root["cy"].Number();

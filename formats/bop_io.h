@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "formats/json_error.h"
 #include "libdata/bop.h"
 
 namespace gtforge {
@@ -27,6 +28,8 @@ struct BopPoseResult {
 // camera.json: cx, cy, depth_scale, fx, fy, height, width.
 void WriteBopCamera(const std::filesystem::path& path, const BopCamera& camera);
 BopCamera ReadBopCamera(const std::filesystem::path& path);
+// The camera.json fields of a parsed object (shared with SIXD's camera.yml).
+BopCamera ReadCameraFields(const JsonRef& root);
 
 // scene_camera.json: per im_id cam_K, depth_scale and, when set, cam_R_w2c / cam_t_w2c (mm).
 void WriteSceneCamera(const std::filesystem::path& path, const std::map<int, FrameCamera>& cameras);

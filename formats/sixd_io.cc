@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "formats/atomic_file.h"
+#include "formats/bop_io.h"
 #include "formats/json_error.h"
 
 namespace gtforge {
@@ -316,16 +317,7 @@ void WriteSixdCamera(const fs::path& path, const BopCamera& camera) {
 
 BopCamera ReadSixdCamera(const fs::path& path) {
   const json doc = ParseYamlFile(path);
-  const JsonRef root(doc, path.string());
-  BopCamera out;
-  out.camera.cx = root["cx"].Number();
-  out.camera.cy = root["cy"].Number();
-  out.camera.fx = root["fx"].Number();
-  out.camera.fy = root["fy"].Number();
-  out.camera.width = root["width"].Int();
-  out.camera.height = root["height"].Int();
-  if (auto d = root.Find("depth_scale")) out.depth_scale = d->Number();
-  return out;
+  return ReadCameraFields(JsonRef(doc, path.string()));
 }
 
 // ---- models_info.yml ---------------------------------------------------------------------------

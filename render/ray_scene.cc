@@ -124,20 +124,7 @@ RayHit RayScene::Intersect(const Eigen::Vector3f& origin, const Eigen::Vector3f&
                            float tnear) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  RTCRayHit rh;
-  rh.ray.org_x = origin.x();
-  rh.ray.org_y = origin.y();
-  rh.ray.org_z = origin.z();
-  rh.ray.dir_x = direction.x();
-  rh.ray.dir_y = direction.y();
-  rh.ray.dir_z = direction.z();
-  rh.ray.tnear = tnear;
-  rh.ray.tfar = std::numeric_limits<float>::infinity();
-  rh.ray.mask = 0xFFFFFFFFu;
-  rh.ray.time = 0;
-  rh.ray.flags = 0;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  RTCRayHit rh = MakeRayHit(origin, direction, tnear, std::numeric_limits<float>::infinity());
   rtcIntersect1(impl_->scene.get(), &context, &rh);
   RayHit hit;
   if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
@@ -154,18 +141,7 @@ bool RayScene::Occluded(const Eigen::Vector3f& origin, const Eigen::Vector3f& di
                         float tnear, float tfar) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  RTCRay ray;
-  ray.org_x = origin.x();
-  ray.org_y = origin.y();
-  ray.org_z = origin.z();
-  ray.dir_x = direction.x();
-  ray.dir_y = direction.y();
-  ray.dir_z = direction.z();
-  ray.tnear = tnear;
-  ray.tfar = tfar;
-  ray.mask = 0xFFFFFFFFu;
-  ray.time = 0;
-  ray.flags = 0;
+  RTCRay ray = MakeRay(origin, direction, tnear, tfar);
   rtcOccluded1(impl_->scene.get(), &context, &ray);
   return ray.tfar < 0;  // Embree sets tfar = -inf on occlusion
 }

@@ -31,4 +31,32 @@ embree::Scene BuildInstanceScene(RTCDevice device, const std::vector<embree::Sce
                                  const std::vector<MeshInstance>& instances,
                                  const std::vector<bool>& enabled, RTCSceneFlags flags);
 
+// A single ray origin + t direction, t in [tnear, tfar], visible to every geometry (mask all
+// ones: Debian's Embree is built with ray masks), with no hit recorded yet.
+inline RTCRay MakeRay(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float tnear,
+                      float tfar) {
+  RTCRay ray;
+  ray.org_x = origin.x();
+  ray.org_y = origin.y();
+  ray.org_z = origin.z();
+  ray.dir_x = direction.x();
+  ray.dir_y = direction.y();
+  ray.dir_z = direction.z();
+  ray.tnear = tnear;
+  ray.tfar = tfar;
+  ray.mask = 0xFFFFFFFFu;
+  ray.time = 0;
+  ray.flags = 0;
+  return ray;
+}
+
+inline RTCRayHit MakeRayHit(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction,
+                            float tnear, float tfar) {
+  RTCRayHit rh;
+  rh.ray = MakeRay(origin, direction, tnear, tfar);
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  return rh;
+}
+
 }  // namespace gtforge
