@@ -2,5 +2,5 @@ file(GLOB GTFORGE_ANNOTATE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 add_library(gtforge_annotate STATIC ${GTFORGE_ANNOTATE_SOURCES})
 target_link_libraries(gtforge_annotate
   PUBLIC gtforge_data gtforge_render
-  PRIVATE CGAL::CGAL opencv_core opencv_imgproc)
+  PRIVATE CGAL::CGAL opencv_core opencv_imgproc opencv_calib3d opencv_aruco)
 gtforge_warnings(gtforge_annotate)

@@ -17,17 +17,6 @@ namespace {
 
 constexpr double kMmPerM = 1000.0;
 
-json Mat3Json(const Eigen::Matrix3d& m) {
-  json a = json::array();
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) a.push_back(m(r, c));
-  return a;
-}
-
-json Vec3Json(const Eigen::Vector3d& v, double scale) {
-  return json::array({v.x() * scale, v.y() * scale, v.z() * scale});
-}
-
 json Mat4Json(const Eigen::Matrix4d& m) {
   json a = json::array();
   for (int r = 0; r < 4; ++r)

@@ -141,6 +141,12 @@ void WriteJpeg(const fs::path& path, const Image8& image, int quality) {
   Encode(path, ".jpg", ToBgr(path, image, false), {cv::IMWRITE_JPEG_QUALITY, quality});
 }
 
+void WriteMaskPng(const fs::path& path, const Image8& mask01, int compression) {
+  Image8 out = mask01;
+  for (auto& v : out.data) v = v ? 255 : 0;
+  WritePng(path, out, compression);
+}
+
 Image8 ReadPng8(const fs::path& path) {
   cv::Mat m = Decode(path);
   if (m.depth() != CV_8U) Fail(path, "expected an 8-bit image, got " + DepthName(m.depth()));

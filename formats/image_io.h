@@ -13,6 +13,8 @@ namespace gtforge {
 void WritePng(const std::filesystem::path& path, const Image8& image, int compression = 3);
 // 16-bit single-channel PNG (BOP depth).
 void WritePng16(const std::filesystem::path& path, const Image16& image, int compression = 3);
+// A 0/1 mask as a single-channel 0/255 PNG (BOP mask / mask_visib).
+void WriteMaskPng(const std::filesystem::path& path, const Image8& mask01, int compression = 1);
 // 8-bit JPEG with 1 or 3 (RGB) channels; quality 0..100 (bop_toolkit uses 95).
 void WriteJpeg(const std::filesystem::path& path, const Image8& image, int quality = 95);
 

@@ -1,5 +1,6 @@
 #include "formats/json_error.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <limits>
@@ -192,6 +193,52 @@ Eigen::Matrix3d ReadMat3(const JsonRef& ref) {
 Eigen::Vector3d ReadVec3(const JsonRef& ref, double scale) {
   const std::vector<double> v = ref.Numbers(3);
   return Eigen::Vector3d(v[0], v[1], v[2]) * scale;
+}
+
+int EditDistance(const std::string& a, const std::string& b) {
+  std::vector<int> prev(b.size() + 1), cur(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) prev[j] = static_cast<int>(j);
+  for (size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = static_cast<int>(i);
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
+                        std::tolower(static_cast<unsigned char>(b[j - 1]));
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (same ? 0 : 1)});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string UnknownKeyMessage(const std::string& key, const std::vector<std::string>& allowed) {
+  std::string best;
+  int best_d = 1 << 30;
+  for (const auto& a : allowed) {
+    const int d = EditDistance(key, a);
+    if (d < best_d) best_d = d, best = a;
+  }
+  if (!best.empty() && (best_d <= 2 || 2 * best_d <= static_cast<int>(key.size())))
+    return "unknown key (did you mean \"" + best + "\"?)";
+  std::string list;
+  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+  return "unknown key (valid keys: " + list + ")";
+}
+
+void JsonRef::ExpectKeys(const std::vector<std::string>& allowed) const {
+  ExpectObject();
+  for (const auto& [key, child] : Items())
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) child.Fail(UnknownKeyMessage(key, allowed));
+}
+
+nlohmann::json Mat3Json(const Eigen::Matrix3d& m) {
+  nlohmann::json a = nlohmann::json::array();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) a.push_back(m(r, c));
+  return a;
+}
+
+nlohmann::json Vec3Json(const Eigen::Vector3d& v, double scale) {
+  return nlohmann::json::array({v.x() * scale, v.y() * scale, v.z() * scale});
 }
 
 }  // namespace gtforge

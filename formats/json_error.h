@@ -44,6 +44,8 @@ class JsonRef {
   JsonRef operator[](size_t i) const;
 
   void ExpectObject() const;
+  // ExpectObject, and every member key is in `allowed`; otherwise fails with UnknownKeyMessage.
+  void ExpectKeys(const std::vector<std::string>& allowed) const;
   size_t ArraySize() const;  // throws unless this is an array
   // Members of an object in the file's key order (nlohmann keeps them sorted by string).
   std::vector<std::pair<std::string, JsonRef>> Items() const;
@@ -69,6 +71,18 @@ int ParseIdKey(const JsonRef& object, const std::string& key, const char* what);
 // Shortest decimal text that parses back to exactly `v`, as Python's repr() and nlohmann write it:
 // "1.0", "0.1", "1e-05", "-0.0". Throws std::invalid_argument for NaN and infinities.
 std::string FormatDouble(double v);
+
+// Levenshtein distance between `a` and `b`, ignoring ASCII case (for "did you mean" hints).
+int EditDistance(const std::string& a, const std::string& b);
+
+// "unknown key (did you mean \"x\"?)" when a key of `allowed` is close to `key`, else
+// "unknown key (valid keys: a, b, ...)".
+std::string UnknownKeyMessage(const std::string& key, const std::vector<std::string>& allowed);
+
+// JSON arrays of a row-major 3x3 matrix and of a 3-vector times `scale` (the writers' side of
+// ReadMat3 / ReadVec3).
+nlohmann::json Mat3Json(const Eigen::Matrix3d& m);
+nlohmann::json Vec3Json(const Eigen::Vector3d& v, double scale);
 
 // A row-major 3x3 matrix from 9 numbers (BOP cam_K, cam_R_*).
 Eigen::Matrix3d ReadMat3(const JsonRef& ref);

@@ -58,17 +58,7 @@ class Node {
     for (const auto& item : j_->items()) {
       if (std::find(allowed.begin(), allowed.end(), item.key()) != allowed.end()) continue;
       Node child(item.value(), path_.empty() ? item.key() : path_ + "." + item.key(), *source_);
-      std::string best;
-      int best_d = 1 << 30;
-      for (const auto& a : allowed) {
-        const int d = EditDistance(item.key(), a);
-        if (d < best_d) best_d = d, best = a;
-      }
-      if (!best.empty() && (best_d <= 2 || 2 * best_d <= static_cast<int>(item.key().size())))
-        child.Fail("unknown key (did you mean " + Quote(best) + "?)");
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      child.Fail("unknown key (valid keys: " + list + ")");
+      child.Fail(UnknownKeyMessage(item.key(), allowed));
     }
   }
   void Require(const char* key) const {
@@ -295,21 +285,6 @@ CameraSpec ParseCameras(const Node& n) {
 }
 
 }  // namespace
-
-int EditDistance(const std::string& a, const std::string& b) {
-  std::vector<int> prev(b.size() + 1), cur(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) prev[j] = static_cast<int>(j);
-  for (size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = static_cast<int>(i);
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
-                        std::tolower(static_cast<unsigned char>(b[j - 1]));
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (same ? 0 : 1)});
-    }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
 
 SceneSpec ParseSceneSpecJson(const json& spec, const fs::path& base_dir,
                              const std::string& source_name) {

@@ -9,6 +9,8 @@
 
 #include "libdata/scene_spec.h"
 
+#include "formats/json_error.h"
+
 namespace gtforge {
 
 // Reads, parses and validates a spec file; relative paths resolve against its folder.
@@ -18,8 +20,5 @@ SceneSpec ParseSceneSpec(const std::filesystem::path& spec_file);
 // `source_name` (also stored in SceneSpec::source).
 SceneSpec ParseSceneSpecJson(const nlohmann::json& spec, const std::filesystem::path& base_dir,
                              const std::string& source_name);
-
-// Levenshtein distance between `a` and `b`, ignoring ASCII case (for "did you mean" hints).
-int EditDistance(const std::string& a, const std::string& b);
 
 }  // namespace gtforge

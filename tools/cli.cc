@@ -18,6 +18,7 @@ int RunCli(int argc, char** argv) {
   AddEvalCommand(app, exit_code);  // after AddBenchCommand: it adds `bench eval-det`
   AddKeypointsCommand(app, exit_code);  // after AddBenchCommand: it adds `bench keypoints`
   AddExportCommand(app, exit_code);
+  AddArucoCommand(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

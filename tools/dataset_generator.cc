@@ -41,12 +41,6 @@ Image8 ToRgb(const Image8& img) {
   return rgb;
 }
 
-Image8 Scaled255(const Image8& mask) {
-  Image8 out = mask;
-  for (auto& v : out.data) v = v ? 255 : 0;
-  return out;
-}
-
 // Depth PNG: value = round(z_mm / depth_scale); depths beyond uint16 become 0 (no depth).
 Image16 DepthPng(const ImageF& depth_m, double depth_scale) {
   Image16 out(depth_m.width, depth_m.height, 1, 0);
@@ -258,8 +252,8 @@ void DatasetGenerator::WriteFrameImages(const DatasetPaths& paths, const fs::pat
     writes.push_back([&] { WritePng(scene_dir / "normal" / (paths.ImageStem(im) + ".png"), NormalPng(f.buffers.normals), 1); });
   for (size_t g = 0; g < f.masks.size(); ++g) {
     const int gt_id = static_cast<int>(g);
-    writes.push_back([&, g, gt_id] { WritePng(paths.MaskPath(scene_dir, im, gt_id), Scaled255(f.masks[g]), 1); });
-    writes.push_back([&, g, gt_id] { WritePng(paths.MaskVisibPath(scene_dir, im, gt_id), Scaled255(f.masks_visib[g]), 1); });
+    writes.push_back([&, g, gt_id] { WriteMaskPng(paths.MaskPath(scene_dir, im, gt_id), f.masks[g]); });
+    writes.push_back([&, g, gt_id] { WriteMaskPng(paths.MaskVisibPath(scene_dir, im, gt_id), f.masks_visib[g]); });
   }
   ParallelFor(static_cast<int>(writes.size()), o.threads, [&](int i) { writes[i](); });
 }

@@ -13,6 +13,7 @@ Progress::Progress(std::string label, long long total, bool quiet)
 Progress::~Progress() { Finish(); }
 
 void Progress::Advance(long long n) {
+  std::lock_guard<std::mutex> lock(mutex_);
   done_ += n;
   const auto now = std::chrono::steady_clock::now();
   const double since = std::chrono::duration<double>(now - last_draw_).count();
@@ -23,6 +24,7 @@ void Progress::Advance(long long n) {
 }
 
 void Progress::Finish() {
+  std::lock_guard<std::mutex> lock(mutex_);
   if (finished_) return;
   finished_ = true;
   Draw(true);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <chrono>
+#include <mutex>
 #include <string>
 
 namespace gtforge {
@@ -11,7 +12,7 @@ class Progress {
  public:
   Progress(std::string label, long long total, bool quiet);
   ~Progress();  // finishes the line
-  void Advance(long long n = 1);
+  void Advance(long long n = 1);  // thread-safe
   void Finish();
 
  private:
@@ -20,6 +21,7 @@ class Progress {
   long long total_, done_ = 0, drawn_ = -1;  // drawn_: done_ at the last report
   bool quiet_, tty_, finished_ = false;
   std::chrono::steady_clock::time_point start_, last_draw_;
+  std::mutex mutex_;
 };
 
 }  // namespace gtforge

@@ -1,0 +1,325 @@
+#include "annotate/aruco.h"
+
+#include <opencv2/aruco.hpp>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace gtforge {
+
+namespace {
+
+struct DictionaryName {
+  const char* name;
+  cv::aruco::PREDEFINED_DICTIONARY_NAME id;
+};
+constexpr DictionaryName kDictionaries[] = {
+    {"DICT_4X4_50", cv::aruco::DICT_4X4_50},       {"DICT_4X4_100", cv::aruco::DICT_4X4_100},
+    {"DICT_4X4_250", cv::aruco::DICT_4X4_250},     {"DICT_4X4_1000", cv::aruco::DICT_4X4_1000},
+    {"DICT_5X5_50", cv::aruco::DICT_5X5_50},       {"DICT_5X5_100", cv::aruco::DICT_5X5_100},
+    {"DICT_5X5_250", cv::aruco::DICT_5X5_250},     {"DICT_5X5_1000", cv::aruco::DICT_5X5_1000},
+    {"DICT_6X6_50", cv::aruco::DICT_6X6_50},       {"DICT_6X6_100", cv::aruco::DICT_6X6_100},
+    {"DICT_6X6_250", cv::aruco::DICT_6X6_250},     {"DICT_6X6_1000", cv::aruco::DICT_6X6_1000},
+    {"DICT_7X7_50", cv::aruco::DICT_7X7_50},       {"DICT_7X7_100", cv::aruco::DICT_7X7_100},
+    {"DICT_7X7_250", cv::aruco::DICT_7X7_250},     {"DICT_7X7_1000", cv::aruco::DICT_7X7_1000},
+    {"DICT_ARUCO_ORIGINAL", cv::aruco::DICT_ARUCO_ORIGINAL},
+    {"DICT_APRILTAG_16h5", cv::aruco::DICT_APRILTAG_16h5},
+    {"DICT_APRILTAG_25h9", cv::aruco::DICT_APRILTAG_25h9},
+    {"DICT_APRILTAG_36h10", cv::aruco::DICT_APRILTAG_36h10},
+    {"DICT_APRILTAG_36h11", cv::aruco::DICT_APRILTAG_36h11},
+};
+
+cv::Ptr<cv::aruco::Dictionary> Dictionary(const std::string& name) {
+  for (const DictionaryName& d : kDictionaries)
+    if (name == d.name) return cv::aruco::getPredefinedDictionary(d.id);
+  std::string names;
+  for (const DictionaryName& d : kDictionaries) names += std::string(names.empty() ? "" : ", ") + d.name;
+  throw std::invalid_argument("board: unknown dictionary \"" + name + "\" (expected one of " + names + ")");
+}
+
+cv::Ptr<cv::aruco::GridBoard> MakeGridBoard(const ArucoBoardSpec& b) {
+  return cv::aruco::GridBoard::create(b.markers_x, b.markers_y, static_cast<float>(b.marker_length),
+                                      static_cast<float>(b.marker_separation), Dictionary(b.dictionary), b.first_id);
+}
+
+// A view of an Image8 as a cv::Mat (no copy).
+cv::Mat AsMat(const Image8& image) {
+  return cv::Mat(image.height, image.width, CV_8UC(image.channels), const_cast<uint8_t*>(image.data.data()));
+}
+
+Image8 FromMat(const cv::Mat& mat) {
+  Image8 out(mat.cols, mat.rows, mat.channels());
+  cv::Mat view(mat.rows, mat.cols, mat.type(), out.data.data());
+  mat.copyTo(view);
+  return out;
+}
+
+cv::Mat Gray(const Image8& image) {
+  if (image.channels == 1) return AsMat(image);
+  if (image.channels != 3) throw std::invalid_argument("tracking needs a gray or RGB image");
+  cv::Mat gray;
+  cv::cvtColor(AsMat(image), gray, cv::COLOR_RGB2GRAY);
+  return gray;
+}
+
+cv::Mat CameraMatrix(const CaptureCamera& c) {
+  const Eigen::Matrix3d k = c.pinhole.K();
+  cv::Mat m(3, 3, CV_64F);
+  for (int r = 0; r < 3; ++r)
+    for (int col = 0; col < 3; ++col) m.at<double>(r, col) = k(r, col);
+  return m;
+}
+
+cv::Mat DistortionVector(const CaptureCamera& c) {
+  cv::Mat d(1, static_cast<int>(c.distortion.size()), CV_64F);
+  for (size_t i = 0; i < c.distortion.size(); ++i) d.at<double>(0, static_cast<int>(i)) = c.distortion[i];
+  return d;
+}
+
+Rigid3 PoseFromRvecTvec(const cv::Mat& rvec, const cv::Mat& tvec) {
+  cv::Mat r;
+  cv::Rodrigues(rvec, r);
+  Rigid3 pose;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) pose.rotation(i, j) = r.at<double>(i, j);
+    pose.translation[i] = tvec.at<double>(i);
+  }
+  return pose;
+}
+
+void RvecTvecFromPose(const Rigid3& pose, cv::Mat& rvec, cv::Mat& tvec) {
+  cv::Mat r(3, 3, CV_64F);
+  tvec = cv::Mat(3, 1, CV_64F);
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) r.at<double>(i, j) = pose.rotation(i, j);
+    tvec.at<double>(i) = pose.translation[i];
+  }
+  cv::Rodrigues(r, rvec);
+}
+
+std::vector<cv::Point3d> BoardCorners(const ArucoBoardSpec& board, int index) {
+  std::vector<cv::Point3d> out;
+  for (const Eigen::Vector3d& p : board.MarkerCorners(index)) out.emplace_back(p.x(), p.y(), p.z());
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> ArucoDictionaryNames() {
+  std::vector<std::string> names;
+  for (const DictionaryName& d : kDictionaries) names.push_back(d.name);
+  return names;
+}
+
+int ArucoDictionarySize(const std::string& name) { return Dictionary(name)->bytesList.rows; }
+
+void CheckBoard(const ArucoBoardSpec& board) {
+  board.Check();
+  const int size = ArucoDictionarySize(board.dictionary);
+  if (board.first_id + board.MarkerCount() > size)
+    throw std::invalid_argument("board: ids " + std::to_string(board.first_id) + ".." +
+                                std::to_string(board.first_id + board.MarkerCount() - 1) + " do not fit " +
+                                board.dictionary + ", which holds " + std::to_string(size) + " markers");
+}
+
+Image8 DrawBoard(const ArucoBoardSpec& board, double px_per_metre, int margin_px) {
+  CheckBoard(board);
+  if (!(px_per_metre > 0)) throw std::invalid_argument("board image: px_per_metre must be > 0");
+  if (margin_px < 0) throw std::invalid_argument("board image: margin must be >= 0 px");
+  const int w = static_cast<int>(std::lround(board.Width() * px_per_metre)) + 2 * margin_px;
+  const int h = static_cast<int>(std::lround(board.Height() * px_per_metre)) + 2 * margin_px;
+  cv::Mat img;
+  MakeGridBoard(board)->draw(cv::Size(w, h), img, margin_px, 1);
+  return FromMat(img);
+}
+
+CornerRefinement CornerRefinementFromName(const std::string& name) {
+  if (name == "none") return CornerRefinement::kNone;
+  if (name == "subpix") return CornerRefinement::kSubpix;
+  if (name == "contour") return CornerRefinement::kContour;
+  if (name == "apriltag") return CornerRefinement::kApriltag;
+  throw std::invalid_argument("corner refinement: expected none, subpix, contour or apriltag, got \"" + name + "\"");
+}
+
+void TrackOptions::Check() const {
+  if (refinement_window < 1) throw std::invalid_argument("--refine-window must be >= 1 px");
+  if (min_markers < 1) throw std::invalid_argument("--min-markers must be >= 1");
+  if (!(max_rms_px > 0)) throw std::invalid_argument("--max-rms must be > 0 px");
+}
+
+struct BoardTracker::Impl {
+  ArucoBoardSpec spec;
+  CaptureCamera camera;
+  TrackOptions options;
+  cv::Ptr<cv::aruco::GridBoard> board;
+  cv::Ptr<cv::aruco::DetectorParameters> params;
+  cv::Mat k, dist;
+};
+
+BoardTracker::BoardTracker(const ArucoBoardSpec& board, const CaptureCamera& camera, const TrackOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  CheckBoard(board);
+  options.Check();
+  camera.pinhole.Check();
+  impl_->spec = board;
+  impl_->camera = camera;
+  impl_->options = options;
+  impl_->board = MakeGridBoard(board);
+  impl_->params = cv::aruco::DetectorParameters::create();
+  switch (options.refinement) {
+    case CornerRefinement::kNone: impl_->params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_NONE; break;
+    case CornerRefinement::kSubpix: impl_->params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX; break;
+    case CornerRefinement::kContour: impl_->params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_CONTOUR; break;
+    case CornerRefinement::kApriltag: impl_->params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_APRILTAG; break;
+  }
+  impl_->params->cornerRefinementWinSize = options.refinement_window;
+  impl_->k = CameraMatrix(camera);
+  impl_->dist = DistortionVector(camera);
+}
+
+BoardTracker::~BoardTracker() = default;
+
+int BoardTracker::DetectOnly(const Image8& image) const {
+  std::vector<std::vector<cv::Point2f>> corners;
+  std::vector<int> ids;
+  cv::aruco::detectMarkers(Gray(image), impl_->board->dictionary, corners, ids, impl_->params);
+  return static_cast<int>(ids.size());
+}
+
+BoardDetection BoardTracker::Track(const Image8& image) const {
+  const Impl& s = *impl_;
+  const cv::Mat gray = Gray(image);
+  std::vector<std::vector<cv::Point2f>> corners, rejected;
+  std::vector<int> ids;
+  cv::aruco::detectMarkers(gray, s.board->dictionary, corners, ids, s.params, rejected);
+  if (s.options.refine_detected && !ids.empty()) {
+    cv::aruco::refineDetectedMarkers(gray, s.board, corners, ids, rejected, s.k, s.dist, 10.f, 3.f, true,
+                                     cv::noArray(), s.params);
+  }
+  BoardDetection out;
+  std::vector<cv::Point3d> object;
+  std::vector<cv::Point2d> pixels;
+  for (size_t m = 0; m < ids.size(); ++m) {
+    const int index = s.spec.IndexOfId(ids[m]);
+    if (index < 0) continue;
+    MarkerDetection det;
+    det.id = ids[m];
+    for (int c = 0; c < 4; ++c) {
+      det.corners[c] = {corners[m][c].x, corners[m][c].y};
+      pixels.emplace_back(corners[m][c].x, corners[m][c].y);
+    }
+    for (const cv::Point3d& p : BoardCorners(s.spec, index)) object.push_back(p);
+    out.markers.push_back(det);
+  }
+  FrameTrack& t = out.track;
+  t.markers = static_cast<int>(out.markers.size());
+  if (t.markers == 0) {
+    t.verdict = TrackVerdict::kNoMarkers;
+    t.reason = "no marker of the board found";
+    return out;
+  }
+  // IPPE gives the better of the two planar solutions; LM then refines on every corner.
+  cv::Mat rvec, tvec;
+  cv::solvePnP(object, pixels, s.k, s.dist, rvec, tvec, false, cv::SOLVEPNP_IPPE);
+  cv::solvePnPRefineLM(object, pixels, s.k, s.dist, rvec, tvec);
+  std::vector<cv::Point2d> projected;
+  cv::projectPoints(object, rvec, tvec, s.k, s.dist, projected);
+  double sum = 0;
+  for (size_t i = 0; i < pixels.size(); ++i) {
+    const cv::Point2d d = projected[i] - pixels[i];
+    sum += d.dot(d);
+  }
+  t.rms_px = std::sqrt(sum / pixels.size());
+  t.cam_from_board = PoseFromRvecTvec(rvec, tvec);
+  char reason[160];
+  if (t.markers < s.options.min_markers) {
+    t.verdict = TrackVerdict::kTooFewMarkers;
+    std::snprintf(reason, sizeof(reason), "%d board markers found, at least %d needed", t.markers,
+                  s.options.min_markers);
+    t.reason = reason;
+  } else if (t.rms_px > s.options.max_rms_px) {
+    t.verdict = TrackVerdict::kHighRms;
+    std::snprintf(reason, sizeof(reason), "reprojection RMS %.3f px above the limit %.3f px", t.rms_px,
+                  s.options.max_rms_px);
+    t.reason = reason;
+  } else {
+    t.verdict = TrackVerdict::kAccepted;
+  }
+  return out;
+}
+
+Image8 DrawTrackOverlay(const Image8& image, const BoardDetection& detection, const ArucoBoardSpec& board,
+                        const CaptureCamera& camera) {
+  cv::Mat canvas;
+  if (image.channels == 1) cv::cvtColor(AsMat(image), canvas, cv::COLOR_GRAY2RGB);
+  else canvas = AsMat(image).clone();
+  std::vector<std::vector<cv::Point2f>> corners;
+  std::vector<int> ids;
+  for (const MarkerDetection& m : detection.markers) {
+    std::vector<cv::Point2f> c;
+    for (const Eigen::Vector2d& p : m.corners) c.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
+    corners.push_back(c);
+    ids.push_back(m.id);
+  }
+  if (!ids.empty()) cv::aruco::drawDetectedMarkers(canvas, corners, ids, cv::Scalar(0, 255, 0));
+  const FrameTrack& t = detection.track;
+  if (t.cam_from_board) {
+    cv::Mat rvec, tvec;
+    RvecTvecFromPose(*t.cam_from_board, rvec, tvec);
+    const cv::Mat k = CameraMatrix(camera), dist = DistortionVector(camera);
+    std::vector<cv::Point3d> all;
+    for (int i = 0; i < board.MarkerCount(); ++i)
+      for (const cv::Point3d& p : BoardCorners(board, i)) all.push_back(p);
+    std::vector<cv::Point2d> projected;
+    cv::projectPoints(all, rvec, tvec, k, dist, projected);
+    for (const cv::Point2d& p : projected) cv::circle(canvas, p, 3, cv::Scalar(255, 0, 255), 1, cv::LINE_AA);
+    // drawFrameAxes colours x, y, z as BGR red, green, blue; on this RGB canvas swap the order.
+    std::vector<cv::Point3d> axes = {{0, 0, 0}, {board.marker_length, 0, 0}, {0, board.marker_length, 0},
+                                     {0, 0, board.marker_length}};
+    std::vector<cv::Point2d> a;
+    cv::projectPoints(axes, rvec, tvec, k, dist, a);
+    cv::line(canvas, a[0], a[1], cv::Scalar(255, 0, 0), 2, cv::LINE_AA);
+    cv::line(canvas, a[0], a[2], cv::Scalar(0, 255, 0), 2, cv::LINE_AA);
+    cv::line(canvas, a[0], a[3], cv::Scalar(0, 0, 255), 2, cv::LINE_AA);
+  }
+  char text[200];
+  std::snprintf(text, sizeof(text), "%s  markers %d  rms %.2f px", TrackVerdictName(t.verdict), t.markers, t.rms_px);
+  const cv::Scalar colour = t.accepted() ? cv::Scalar(0, 200, 0) : cv::Scalar(230, 0, 0);
+  cv::putText(canvas, text, cv::Point(8, 22), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
+  cv::putText(canvas, text, cv::Point(8, 22), cv::FONT_HERSHEY_SIMPLEX, 0.6, colour, 1, cv::LINE_AA);
+  return FromMat(canvas);
+}
+
+namespace {
+
+void UndistortMaps(const CaptureCamera& camera, int width, int height, cv::Mat& map1, cv::Mat& map2) {
+  const cv::Mat k = CameraMatrix(camera);
+  cv::initUndistortRectifyMap(k, DistortionVector(camera), cv::Mat(), k, cv::Size(width, height), CV_32FC1, map1,
+                              map2);
+}
+
+}  // namespace
+
+Image8 UndistortColor(const Image8& image, const CaptureCamera& camera) {
+  if (camera.distortion.empty()) return image;
+  cv::Mat map1, map2, out;
+  UndistortMaps(camera, image.width, image.height, map1, map2);
+  cv::remap(AsMat(image), out, map1, map2, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+  return FromMat(out);
+}
+
+Image16 UndistortDepth(const Image16& depth, const CaptureCamera& camera) {
+  if (camera.distortion.empty()) return depth;
+  cv::Mat map1, map2, out;
+  UndistortMaps(camera, depth.width, depth.height, map1, map2);
+  const cv::Mat in(depth.height, depth.width, CV_16UC1, const_cast<uint16_t*>(depth.data.data()));
+  cv::remap(in, out, map1, map2, cv::INTER_NEAREST, cv::BORDER_CONSTANT);
+  Image16 result(depth.width, depth.height, 1);
+  out.copyTo(cv::Mat(depth.height, depth.width, CV_16UC1, result.data.data()));
+  return result;
+}
+
+}  // namespace gtforge
