@@ -108,6 +108,8 @@ std::vector<cv::Point3d> BoardCorners(const ArucoBoardSpec& board, int index) {
 
 }  // namespace
 
+void SetOpenCvThreads(int threads) { cv::setNumThreads(threads); }
+
 std::vector<std::string> ArucoDictionaryNames() {
   std::vector<std::string> names;
   for (const DictionaryName& d : kDictionaries) names.push_back(d.name);

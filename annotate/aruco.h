@@ -19,6 +19,10 @@
 
 namespace gtforge {
 
+// OpenCV's own worker threads (cv::setNumThreads). gtforge runs frames in parallel itself, so the
+// commands set 1 to keep --threads the whole story.
+void SetOpenCvThreads(int threads);
+
 // OpenCV's predefined dictionary names ("DICT_4X4_50", ..., "DICT_APRILTAG_36h11").
 std::vector<std::string> ArucoDictionaryNames();
 // Number of markers in a dictionary; throws std::invalid_argument listing the names when unknown.

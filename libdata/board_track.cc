@@ -60,6 +60,12 @@ PoseDeviation DeviationFromMotion(const Rigid3& pose, int index, const Rigid3& a
 int RejectPoseJumps(std::vector<FrameTrack>& frames, const PoseJumpOptions& options) {
   const bool check_rotation = options.max_rotation_deg > 0, check_translation = options.max_translation_m > 0;
   if (!check_rotation && !check_translation) return 0;
+  struct Verdict {
+    double score = 0;  // deviation / limit over the best-agreeing reference pair; > 1 is a jump
+    PoseDeviation deviation, limits;
+    int a = -1, b = -1;
+  };
+  auto pose = [&](int i) -> const Rigid3& { return *frames[i].cam_from_board; };
   int rejected = 0;
   while (true) {
     std::vector<int> ok;
@@ -67,35 +73,43 @@ int RejectPoseJumps(std::vector<FrameTrack>& frames, const PoseJumpOptions& opti
       if (frames[i].accepted()) ok.push_back(i);
     if (ok.size() < 3) return rejected;
     int worst = -1;
-    double worst_score = 1.0;  // deviation / threshold; above 1 means rejected
-    PoseDeviation worst_dev, worst_limits;
-    int worst_a = 0, worst_b = 0;
-    for (size_t k = 0; k < ok.size(); ++k) {
-      size_t ka, kb;
-      if (k == 0) ka = 1, kb = 2;
-      else if (k + 1 == ok.size()) ka = k - 2, kb = k - 1;
-      else ka = k - 1, kb = k + 1;
-      const PoseDeviation d = DeviationFromMotion(*frames[ok[k]].cam_from_board, ok[k], *frames[ok[ka]].cam_from_board,
-                                                  ok[ka], *frames[ok[kb]].cam_from_board, ok[kb]);
-      // Sparse captures move a lot between frames and follow no constant velocity: the limits
-      // grow by half the motion between the two reference frames.
-      const PoseDeviation motion = PoseDifference(*frames[ok[ka]].cam_from_board, *frames[ok[kb]].cam_from_board);
-      const double rotation_limit = options.max_rotation_deg + 0.5 * motion.rotation_deg;
-      const double translation_limit = options.max_translation_m + 0.5 * motion.translation_m;
-      double score = 0;
-      if (check_rotation) score = std::max(score, d.rotation_deg / rotation_limit);
-      if (check_translation) score = std::max(score, d.translation_m / translation_limit);
-      if (score > worst_score) {
-        worst_score = score, worst = ok[k], worst_dev = d, worst_a = ok[ka], worst_b = ok[kb];
-        worst_limits = {rotation_limit, translation_limit};
+    Verdict worst_verdict;
+    worst_verdict.score = 1.0;
+    for (int k = 0; k < static_cast<int>(ok.size()); ++k) {
+      // References: up to two accepted frames on either side. A frame is judged by the pair that
+      // agrees with it best, so one bad neighbour (or two flipped frames in a row) cannot
+      // condemn a good frame; pairs further apart than max_reference_step_deg predict nothing.
+      std::vector<int> near;
+      for (int j = std::max(0, k - 2); j <= std::min(static_cast<int>(ok.size()) - 1, k + 2); ++j)
+        if (j != k) near.push_back(ok[j]);
+      Verdict best;
+      bool checked = false;
+      for (size_t p = 0; p < near.size(); ++p) {
+        for (size_t q = p + 1; q < near.size(); ++q) {
+          const int ia = near[p], ib = near[q];
+          const PoseDeviation motion = PoseDifference(pose(ia), pose(ib));
+          if (motion.rotation_deg > options.max_reference_step_deg) continue;
+          Verdict v;
+          v.a = ia, v.b = ib;
+          v.deviation = DeviationFromMotion(pose(ok[k]), ok[k], pose(ia), ia, pose(ib), ib);
+          // Uneven steps are judged by their own size: the limits grow by half the references' motion.
+          v.limits = {options.max_rotation_deg + 0.5 * motion.rotation_deg,
+                      options.max_translation_m + 0.5 * motion.translation_m};
+          if (check_rotation) v.score = std::max(v.score, v.deviation.rotation_deg / v.limits.rotation_deg);
+          if (check_translation) v.score = std::max(v.score, v.deviation.translation_m / v.limits.translation_m);
+          if (!checked || v.score < best.score) best = v;
+          checked = true;
+        }
       }
+      if (checked && best.score > worst_verdict.score) worst = ok[k], worst_verdict = best;
     }
     if (worst < 0) return rejected;
+    const Verdict& v = worst_verdict;
     char reason[200];
     std::snprintf(reason, sizeof(reason),
                   "pose deviates %.2f deg / %.1f mm from the motion of frames %d and %d (limits %.2f deg / %.1f mm)",
-                  worst_dev.rotation_deg, worst_dev.translation_m * 1000, worst_a, worst_b, worst_limits.rotation_deg,
-                  worst_limits.translation_m * 1000);
+                  v.deviation.rotation_deg, v.deviation.translation_m * 1000, v.a, v.b, v.limits.rotation_deg,
+                  v.limits.translation_m * 1000);
     frames[worst].verdict = TrackVerdict::kPoseJump;
     frames[worst].reason = reason;
     ++rejected;

@@ -40,10 +40,13 @@ struct FrameTrack {
 };
 
 // A frame is a jump when it deviates from its neighbours' motion by more than the limit plus half
-// the motion between those two neighbours (so sparse photo sets are judged by their own steps).
+// the motion between those two neighbours (so uneven steps are judged by their own size). Where
+// the two neighbours are further apart than max_reference_step_deg (a sparse photo set rather than
+// a video), motion predicts nothing and the frame is not checked.
 struct PoseJumpOptions {
   double max_rotation_deg = 10;    // <= 0 disables the rotation check
   double max_translation_m = 0.1;  // camera centre; <= 0 disables the translation check
+  double max_reference_step_deg = 30;
 };
 
 // How far `pose` lies from the constant-velocity prediction between (or beyond) two other
@@ -55,11 +58,11 @@ PoseDeviation PoseDifference(const Rigid3& cam_from_board_a, const Rigid3& cam_f
 PoseDeviation DeviationFromMotion(const Rigid3& cam_from_board, int index, const Rigid3& a, int index_a,
                                   const Rigid3& b, int index_b);
 
-// Rejects accepted frames whose pose disagrees with the motion of their two nearest accepted
-// neighbours (the previous and next one; at either end of the sequence the two nearest on one
-// side): the worst offender above a threshold is rejected first and the rest re-checked, so a
-// single flipped frame does not condemn its neighbours. Needs at least 3 accepted frames.
-// Returns the number of frames rejected.
+// Rejects accepted frames whose pose disagrees with the motion of every pair of reference frames
+// among their nearest accepted neighbours (up to two on either side; interpolated between them or
+// extrapolated beyond). The worst offender is rejected first and the rest re-checked, so flipped
+// frames do not condemn their neighbours. Needs at least 3 accepted frames. Returns the number
+// of frames rejected.
 int RejectPoseJumps(std::vector<FrameTrack>& frames, const PoseJumpOptions& options);
 
 }  // namespace gtforge

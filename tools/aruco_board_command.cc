@@ -21,6 +21,7 @@ void AddArucoCommand(CLI::App& app, int& exit_code) {
   AddArucoTrackCommand(*aruco, exit_code);
   AddArucoLabelCommand(*aruco, exit_code);
   AddArucoSimulateCommand(*aruco, exit_code);
+  AddArucoBench(app, exit_code);
 }
 
 void AddArucoBoardCommand(CLI::App& aruco, int& exit_code) {

@@ -14,6 +14,12 @@ void AddArucoTrackCommand(CLI::App& aruco, int& exit_code);
 void AddArucoLabelCommand(CLI::App& aruco, int& exit_code);
 void AddArucoSimulateCommand(CLI::App& aruco, int& exit_code);
 
+// Adds "aruco" under the existing "bench" subcommand (AddBenchCommand must have run first).
+void AddArucoBench(CLI::App& app, int& exit_code);
+
+// "dir/000012.png" for a folder frame, "video.mp4: frame 12" for a video frame (for messages).
+std::string FrameWhere(const ImageSequence& sequence, int i);
+
 // Calls fn(i, frame i) for every frame, `threads` at a time: folder frames are decoded on the
 // worker threads, video frames in order on the calling thread (batches of 4 * threads).
 void ForEachFrameBatch(const ImageSequence& sequence, int threads, const std::function<void(int, const Image8&)>& fn);

@@ -58,6 +58,10 @@ void PrintTrackSummary(const std::vector<FrameTrack>& frames) {
 
 }  // namespace
 
+std::string FrameWhere(const ImageSequence& sequence, int i) {
+  return sequence.is_video() ? sequence.source().string() + ": " + sequence.Name(i) : sequence.Path(i).string();
+}
+
 void ForEachFrameBatch(const ImageSequence& sequence, int threads, const std::function<void(int, const Image8&)>& fn) {
   const int n = sequence.size(), batch = std::max(1, 4 * threads);
   for (int begin = 0; begin < n; begin += batch) {
@@ -81,7 +85,8 @@ void AddArucoTrackCommand(CLI::App& aruco, int& exit_code) {
       "(refineDetectedMarkers), pose from all board corners (solvePnP IPPE + Levenberg-Marquardt), RMS of the\n"
       "corner reprojection. Verdicts: accepted, or rejected as no_markers, too_few_markers (< --min-markers),\n"
       "high_rms (> --max-rms), pose_jump (off the motion of the neighbouring accepted frames by more than\n"
-      "--max-jump-deg or --max-jump-mm: jumps and planar pose flips).\n"
+      "--max-jump-deg or --max-jump-mm, plus half their own motion: jumps and planar pose flips; frames whose\n"
+      "neighbours are more than 30 degrees apart, as in sparse photo sets, are not checked).\n"
       "Output JSON (lengths in mm): board, camera, source, options and per frame index, image, verdict, reason,\n"
       "markers, rms_px, cam_R_b2c (9, row-major), cam_t_b2c (3) = cam_from_board. `aruco label` reads it.\n"
       "--overlays DIR writes one PNG per frame: markers with ids (green), reprojected board corners (magenta),\n"
@@ -134,6 +139,7 @@ void AddArucoTrackCommand(CLI::App& aruco, int& exit_code) {
          << " max_jump_deg=" << a->max_jump_deg << " max_jump_mm=" << a->max_jump_mm;
     result.options = opts.str();
     const BoardTracker tracker(result.board, result.camera, a->track);
+    SetOpenCvThreads(1);  // frames run in parallel instead
     std::unique_ptr<StagedFolder> overlays;
     if (!a->overlays.empty()) overlays = std::make_unique<StagedFolder>(a->overlays, a->overwrite, "");
 
@@ -142,7 +148,7 @@ void AddArucoTrackCommand(CLI::App& aruco, int& exit_code) {
     Progress progress("track", n, a->quiet);
     ForEachFrameBatch(sequence, a->threads, [&](int i, const Image8& image) {
       if (image.width != result.camera.pinhole.width || image.height != result.camera.pinhole.height)
-        throw std::runtime_error(sequence.Name(i) + ": image is " + std::to_string(image.width) + "x" +
+        throw std::runtime_error(FrameWhere(sequence, i) + ": image is " + std::to_string(image.width) + "x" +
                                  std::to_string(image.height) + ", the camera " + a->camera + " says " +
                                  std::to_string(result.camera.pinhole.width) + "x" +
                                  std::to_string(result.camera.pinhole.height));
