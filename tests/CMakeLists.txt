@@ -12,7 +12,7 @@ foreach(source ${GTFORGE_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE gtforge_test_util GTest::gtest_main
-    CGAL::CGAL embree opencv_core opencv_imgproc opencv_imgcodecs opencv_aruco)
+    CGAL::CGAL embree opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d opencv_aruco opencv_videoio)
   add_dependencies(${name} gtforge)
   gtforge_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)

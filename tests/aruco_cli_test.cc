@@ -5,10 +5,13 @@
 
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "formats/aruco_io.h"
 #include "formats/atomic_file.h"
 #include "formats/bop_io.h"
+#include "formats/dataset_paths.h"
 #include "formats/image_io.h"
 #include "test_util.h"
 
@@ -187,6 +190,43 @@ TEST_F(ArucoLabel, AnObjectAnnotatedInOneFrameGetsThePosesOfAnObjectGivenOnTheBo
   const auto r = Label((dir_ / "objects_bad_frame.json").string(), (dir_ / "bad").string());
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("frame 99 is not in the track result"), std::string::npos) << r.output;
+}
+
+TEST_F(ArucoLabel, AVideoTracksAndLabelsLikeItsFrames) {
+  // The capture as an MJPEG video (OpenCV's built-in writer): track reads it through OpenCV,
+  // label decodes the accepted frames again and writes them as PNG.
+  const fs::path video = dir_ / "capture.avi";
+  {
+    cv::VideoWriter writer(video.string(), cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10,
+                           cv::Size(640, 480));
+    ASSERT_TRUE(writer.isOpened());
+    for (int i = 0; i < 4; ++i) {
+      const Image8 rgb = ReadPng8(fs::path(cap_) / "rgb" / (PadId(i, 6) + ".png"));
+      cv::Mat bgr;
+      cv::cvtColor(cv::Mat(rgb.height, rgb.width, CV_8UC3, const_cast<uint8_t*>(rgb.data.data())), bgr,
+                   cv::COLOR_RGB2BGR);
+      writer.write(bgr);
+    }
+  }
+  const auto r = RunGtforge("aruco track " + video.string() + " --camera " + cap_ + "/camera.json --board " + Samples() +
+                            "/board.json -o " + (dir_ / "video_track.json").string() + " -q");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const TrackResult from_video = ReadTrackResult(dir_ / "video_track.json");
+  const TrackResult from_files = ReadTrackResult(dir_ / "track.json");
+  EXPECT_EQ(from_video.source.kind, "video");
+  ASSERT_EQ(from_video.frames.size(), 4u);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(from_video.frames[i].image, "frame " + std::to_string(i));
+    ASSERT_EQ(from_video.frames[i].accepted(), from_files.frames[i].accepted()) << i;
+    if (!from_files.frames[i].accepted()) continue;
+    // JPEG compression moves corners a little, not the pose.
+    EXPECT_LT((from_video.frames[i].cam_from_board->translation - from_files.frames[i].cam_from_board->translation).norm(),
+              0.002) << i;
+  }
+  const auto l = RunGtforge("aruco label --track " + (dir_ / "video_track.json").string() + " --objects " + Samples() +
+                            "/objects.json -o " + (dir_ / "video_bop").string() + " --depth " + cap_ + "/depth -q");
+  ASSERT_EQ(l.exit_code, 0) << l.output;
+  EXPECT_TRUE(fs::exists(dir_ / "video_bop" / "train_real" / "000000" / "rgb" / "000000.png"));
 }
 
 }  // namespace
