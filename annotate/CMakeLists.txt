@@ -4,3 +4,5 @@ target_link_libraries(gtforge_annotate
   PUBLIC gtforge_data gtforge_render
   PRIVATE CGAL::CGAL opencv_core opencv_imgproc)
 gtforge_warnings(gtforge_annotate)
+# CGAL's oriented_bounding_box (annotate/instance_boxes.cc) needs its Eigen support enabled.
+target_compile_definitions(gtforge_annotate PRIVATE CGAL_EIGEN3_ENABLED)

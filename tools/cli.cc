@@ -13,6 +13,7 @@ int RunCli(int argc, char** argv) {
   int exit_code = 0;
   AddRenderCommand(app, exit_code);
   AddScannetCommand(app, exit_code);
+  AddBoxesCommand(app, exit_code);
   AddFruxelCommand(app, exit_code);
   AddBenchCommand(app, exit_code);
   AddEvalCommand(app, exit_code);  // after AddBenchCommand: it adds `bench eval-det`

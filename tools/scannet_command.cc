@@ -17,31 +17,12 @@
 #include "libdata/scannet_boxes.h"
 #include "tools/cli.h"
 #include "tools/progress.h"
+#include "tools/scannet_labels.h"
 
 namespace gtforge {
 namespace fs = std::filesystem;
 
 namespace {
-
-constexpr const char* kLabelsTsvName = "scannetv2-labels.combined.tsv";
-
-// The repository's copy of the labels tsv, found from the binary's location (build*/tools/gtforge)
-// or the working folder.
-fs::path DefaultLabelsTsv() {
-  std::vector<fs::path> candidates;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    fs::path dir = exe.parent_path();
-    for (int up = 0; up < 4 && !dir.empty(); ++up, dir = dir.parent_path())
-      candidates.push_back(dir / "samples" / "scannet" / kLabelsTsvName);
-  }
-  candidates.push_back(fs::path("samples") / "scannet" / kLabelsTsvName);
-  for (const fs::path& c : candidates)
-    if (fs::is_regular_file(c, ec)) return c;
-  throw std::runtime_error(std::string("cannot find the repository's samples/scannet/") + kLabelsTsvName +
-                           "; pass --labels PATH/scannetv2-labels.combined.tsv");
-}
 
 uint64_t Fnv1a(const std::string& s) {
   uint64_t h = 1469598103934665603ull;
@@ -136,7 +117,7 @@ void AddScannetCommand(CLI::App& app, int& exit_code) {
       for (const ScanJob& j : jobs)
         if (!seen.insert(j.scene).second) throw std::runtime_error("scene " + j.scene + " is given twice");
     }
-    const fs::path labels_path = a.labels.empty() ? DefaultLabelsTsv() : fs::path(a.labels);
+    const fs::path labels_path = a.labels.empty() ? DefaultScannetLabelsTsv() : fs::path(a.labels);
     const ScannetLabelMap label_map = ReadScannetLabelMap(labels_path);
 
     const bool votenet = a.layout != "mmdet3d", mmdet3d = a.layout != "votenet";
