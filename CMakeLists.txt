@@ -35,6 +35,7 @@ find_package(CLI11 REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(OpenEXR 3 REQUIRED)
 find_package(TinyGLTF REQUIRED)
+find_package(ZLIB REQUIRED)
 
 add_subdirectory(libdata)
 add_subdirectory(formats)
