@@ -53,7 +53,8 @@ cv::Mat ToBgr(const fs::path& path, const Image8& image, bool allow_alpha) {
   return bgr;
 }
 
-void Encode(const fs::path& path, const char* ext, const cv::Mat& m, const std::vector<int>& params) {
+// The encoded file's bytes; `path` names the image in messages.
+std::string EncodeBytes(const fs::path& path, const char* ext, const cv::Mat& m, const std::vector<int>& params) {
   std::vector<uchar> buf;
   bool ok = false;
   try {
@@ -62,7 +63,11 @@ void Encode(const fs::path& path, const char* ext, const cv::Mat& m, const std::
     Fail(path, std::string("encoding failed: ") + e.what());
   }
   if (!ok) Fail(path, "encoding failed");
-  WriteFileAtomic(path, std::string_view(reinterpret_cast<const char*>(buf.data()), buf.size()));
+  return std::string(reinterpret_cast<const char*>(buf.data()), buf.size());
+}
+
+void Encode(const fs::path& path, const char* ext, const cv::Mat& m, const std::vector<int>& params) {
+  WriteFileAtomic(path, EncodeBytes(path, ext, m, params));
 }
 
 cv::Mat Decode(const fs::path& path) {
@@ -138,7 +143,11 @@ void WritePng16(const fs::path& path, const Image16& image, int compression) {
 }
 
 void WriteJpeg(const fs::path& path, const Image8& image, int quality) {
-  Encode(path, ".jpg", ToBgr(path, image, false), {cv::IMWRITE_JPEG_QUALITY, quality});
+  WriteFileAtomic(path, EncodeJpeg(image, quality, path.string()));
+}
+
+std::string EncodeJpeg(const Image8& image, int quality, const std::string& what) {
+  return EncodeBytes(what, ".jpg", ToBgr(what, image, false), {cv::IMWRITE_JPEG_QUALITY, quality});
 }
 
 Image8 ReadPng8(const fs::path& path) {

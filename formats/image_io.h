@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 
 #include "libdata/image.h"
 
@@ -15,6 +16,8 @@ void WritePng(const std::filesystem::path& path, const Image8& image, int compre
 void WritePng16(const std::filesystem::path& path, const Image16& image, int compression = 3);
 // 8-bit JPEG with 1 or 3 (RGB) channels; quality 0..100 (bop_toolkit uses 95).
 void WriteJpeg(const std::filesystem::path& path, const Image8& image, int quality = 95);
+// The bytes of that JPEG file, in memory (e.g. for a ScanNet .sens frame); `what` names it in errors.
+std::string EncodeJpeg(const Image8& image, int quality, const std::string& what);
 
 // Any 8-bit PNG or JPEG as stored: 1, 3 (RGB) or 4 (RGBA) channels; a 16-bit file is an error.
 Image8 ReadPng8(const std::filesystem::path& path);

@@ -344,7 +344,7 @@ SceneSpec ParseSceneSpecJson(const json& spec, const fs::path& base_dir,
   std::map<int, size_t> model_index;
   for (size_t i = 0; i < models.j().size(); ++i) {
     const Node m = models.At(i);
-    m.Object({"obj_id", "path", "scale"});
+    m.Object({"obj_id", "path", "scale", "scannet_label"});
     m.Require("obj_id");
     m.Require("path");
     ModelSpec ms;
@@ -356,6 +356,10 @@ SceneSpec ParseSceneSpecJson(const json& spec, const fs::path& base_dir,
               std::to_string(it->second) + "])");
     ms.path = m["path"].File(base_dir);
     if (m.Has("scale")) ms.scale = m["scale"].Positive();
+    if (m.Has("scannet_label")) {
+      ms.scannet_label = m["scannet_label"].String();
+      if (ms.scannet_label.empty()) m["scannet_label"].Fail("expected a ScanNet raw category, got \"\"");
+    }
     s.models.push_back(ms);
   }
   std::string model_ids;

@@ -17,6 +17,7 @@ struct ModelSpec {
   int obj_id = 0;         // BOP obj_id, unique, > 0
   std::string path;       // mesh file (anything formats/mesh_io.h loads)
   double scale = 1.0;     // file units -> metres (0.001 for a mesh in millimetres)
+  std::string scannet_label;  // ScanNet raw category (render --layout scannet); empty if not given
 };
 
 struct DistractorSpec {   // rendered, occludes, never annotated

@@ -47,16 +47,6 @@ Image8 Scaled255(const Image8& mask) {
   return out;
 }
 
-// Depth PNG: value = round(z_mm / depth_scale); depths beyond uint16 become 0 (no depth).
-Image16 DepthPng(const ImageF& depth_m, double depth_scale) {
-  Image16 out(depth_m.width, depth_m.height, 1, 0);
-  for (size_t i = 0; i < depth_m.data.size(); ++i) {
-    const double v = std::round(depth_m.data[i] * 1000.0 / depth_scale);
-    out.data[i] = (v > 0 && v <= 65535) ? static_cast<uint16_t>(v) : 0;
-  }
-  return out;
-}
-
 // Camera-frame normals as an 8-bit RGB PNG: channel = round((n + 1) / 2 * 255), 0 = no hit.
 Image8 NormalPng(const ImageF& n) {
   Image8 out(n.width, n.height, 3, 0);
@@ -141,6 +131,15 @@ void PrepareOutput(const SceneSpec& spec, const GeneratorOptions& o) {
 
 }  // namespace
 
+Image16 QuantizeDepth(const ImageF& depth_m, double unit_mm) {
+  Image16 out(depth_m.width, depth_m.height, 1, 0);
+  for (size_t i = 0; i < depth_m.data.size(); ++i) {
+    const double v = std::round(depth_m.data[i] * 1000.0 / unit_mm);
+    out.data[i] = (v > 0 && v <= 65535) ? static_cast<uint16_t>(v) : 0;
+  }
+  return out;
+}
+
 DatasetGenerator::DatasetGenerator(SceneSpec spec) : spec_(std::move(spec)), library_({}) {
   std::map<int, size_t> model_index;
   for (size_t i = 0; i < spec_.models.size(); ++i) {
@@ -223,12 +222,17 @@ std::vector<GtPose> DatasetGenerator::Poses(const ScenePlan& plan, int im_id) co
   return gt;
 }
 
+FrameBuffers DatasetGenerator::RenderImages(const ScenePlan& plan, const RayScene& scene, int im_id,
+                                            int threads) const {
+  return RenderFrame(scene, spec_.camera, plan.cam_from_world.at(im_id),
+                     FrameRenderOptions(plan.scene_id, im_id, threads));
+}
+
 RenderedFrame DatasetGenerator::Render(const ScenePlan& plan, const RayScene& scene, int im_id,
                                        int threads) const {
   RenderedFrame f;
   const Rigid3& cam_from_world = plan.cam_from_world.at(im_id);
-  f.buffers = RenderFrame(scene, spec_.camera, cam_from_world,
-                          FrameRenderOptions(plan.scene_id, im_id, threads));
+  f.buffers = RenderImages(plan, scene, im_id, threads);
   f.camera = Camera(plan, im_id);
   f.gt = Poses(plan, im_id);
   for (size_t g = 0; g < plan.annotated.size(); ++g) {
@@ -251,7 +255,7 @@ void DatasetGenerator::WriteFrameImages(const DatasetPaths& paths, const fs::pat
     if (o.rgb_format == "jpg") WriteJpeg(p, f.buffers.rgb, 95);
     else WritePng(p, f.buffers.rgb, 1);
   });
-  writes.push_back([&] { WritePng16(paths.DepthPath(scene_dir, im), DepthPng(f.buffers.depth, spec_.depth_scale), 1); });
+  writes.push_back([&] { WritePng16(paths.DepthPath(scene_dir, im), QuantizeDepth(f.buffers.depth, spec_.depth_scale), 1); });
   if (spec_.render.depth_exr)
     writes.push_back([&] { WriteExrDepth(scene_dir / "depth_exr" / (paths.ImageStem(im) + ".exr"), f.buffers.depth); });
   if (spec_.render.normals)

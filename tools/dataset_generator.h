@@ -57,6 +57,10 @@ struct RenderedFrame {
   std::vector<Image8> masks, masks_visib;  // 0/1, one per gt entry
 };
 
+// Depth in metres -> uint16 in units of `unit_mm` millimetres: round(z_mm / unit_mm); 0 where
+// there is no depth or the value does not fit in uint16.
+Image16 QuantizeDepth(const ImageF& depth_m, double unit_mm);
+
 class DatasetGenerator {
  public:
   // Loads and checks every input (meshes, textures, background images); throws on bad input.
@@ -66,6 +70,8 @@ class DatasetGenerator {
   // Deterministic in (seed, scene_id).
   ScenePlan PlanScene(int scene_id) const;
   RenderedFrame Render(const ScenePlan& plan, const RayScene& scene, int im_id, int threads) const;
+  // Only the frame's images (depth, instance, RGB and the spec's extras): no masks, no gt_info.
+  FrameBuffers RenderImages(const ScenePlan& plan, const RayScene& scene, int im_id, int threads) const;
   // The whole job.
   GenerationSummary Run(const GeneratorOptions& options) const;
   // scene_camera and scene_gt entries of a frame (no rendering needed).

@@ -9,6 +9,8 @@
 #include "tools/cli.h"
 #include "tools/dataset_generator.h"
 #include "tools/fruxel_cli.h"
+#include "tools/scannet_labels.h"
+#include "tools/scannet_render.h"
 
 namespace gtforge {
 
@@ -23,10 +25,19 @@ void AddRenderCommand(CLI::App& app, int& exit_code) {
       "  gtforge render samples/scene.json -o out/demo --resume      # after an interruption\n"
       "  gtforge render samples/scene.json -o out/sixd --layout sixd  # SIXD 2017 YAML layout\n"
       "  gtforge render samples/scene.json -o out/demo --fruxel --fruxel-slices 64 --fruxel-zgan out/zgan\n"
+      "  gtforge render samples/scannet_scene.json -o out/synth --layout scannet --first-scene 1\n"
+      "--layout scannet writes each scene as a raw ScanNet V2 scan, OUT/scans/scene{N:04d}_00/ (N from --first-scene):\n"
+      "  {scene}_vh_clean_2.ply (all meshes and the support plane in the scan frame, vertex colours, binary),\n"
+      "  {scene}_vh_clean_2.0.010000.segs.json (one segment per mesh instance), {scene}.aggregation.json (one\n"
+      "  segGroup per annotated object, objectId 0..K-1, label = the model's \"scannet_label\", checked against\n"
+      "  --labels), {scene}.txt (axisAlignment A, a seeded yaw + translation: A p_scan = p_world, world +z up),\n"
+      "  {scene}.sens (JPEG colour, uint16 depth in mm, camera_to_world in the scan frame, the spec's K for both);\n"
+      "  plus OUT/scannetv2_train.txt (scene names) and a copy of the labels tsv. Distractors and the support plane\n"
+      "  are unannotated. Then: gtforge scannet export out/synth/scans/scene0001_00 -o out/synth_votenet\n"
       "Exit codes: 0 ok, 1 bad input or runtime error (nothing partial is written), 2 usage error.");
   struct Args {
-    std::string spec, output, layout = "bop", rgb_format = "png";
-    int threads = DefaultThreadCount();
+    std::string spec, output, layout = "bop", rgb_format = "png", labels;
+    int threads = DefaultThreadCount(), first_scene = 0;
     bool resume = false, overwrite = false, quiet = false;
     int stop_after = -1;
     bool fruxel = false;
@@ -35,10 +46,16 @@ void AddRenderCommand(CLI::App& app, int& exit_code) {
   auto fruxel = std::make_shared<FruxelCliArgs>();
   cmd->add_option("spec", args->spec, "scene spec JSON (see samples/scene.json)")->required()->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", args->output, "dataset folder to create")->required();
-  cmd->add_option("--layout", args->layout, "bop (BOP19 scene-wise) or sixd (SIXD 2017, YAML)")
-      ->check(CLI::IsMember({"bop", "sixd"}));
-  cmd->add_option("--rgb-format", args->rgb_format, "png (lossless) or jpg (quality 95)")
+  cmd->add_option("--layout", args->layout, "bop (BOP19 scene-wise), sixd (SIXD 2017, YAML) or scannet (raw ScanNet scans)")
+      ->check(CLI::IsMember({"bop", "sixd", "scannet"}));
+  auto* rgb_opt = cmd->add_option("--rgb-format", args->rgb_format, "png (lossless) or jpg (quality 95)")
       ->check(CLI::IsMember({"png", "jpg"}));
+  auto* labels_opt = cmd->add_option("--labels", args->labels,
+                  "--layout scannet: scannetv2-labels.combined.tsv the models' scannet_label are checked against "
+                  "(default: the repository's samples/scannet copy)");
+  auto* first_opt = cmd->add_option("--first-scene", args->first_scene,
+                                    "--layout scannet: number of the first scene (scene{N:04d}_00)")
+                        ->check(CLI::NonNegativeNumber);
   cmd->add_option("-j,--threads", args->threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
   cmd->add_flag("--resume", args->resume, "continue an interrupted run in the same folder");
   cmd->add_flag("--overwrite", args->overwrite, "replace an existing gtforge dataset in the folder");
@@ -50,9 +67,35 @@ void AddRenderCommand(CLI::App& app, int& exit_code) {
                 "--fruxel-* options below); the fruxel parameters and models are checked before anything is rendered");
   auto* fruxel_group = cmd->add_option_group("Fruxel pass", "with --fruxel: the options of `gtforge fruxel`");
   AddFruxelCliOptions(fruxel_group, fruxel, "--fruxel-");
-  cmd->callback([args, fruxel, fruxel_group, &exit_code] {
+  cmd->callback([args, fruxel, fruxel_group, rgb_opt, labels_opt, first_opt, &exit_code] {
+    const bool scannet = args->layout == "scannet";
+    if (scannet) {
+      if (args->resume) throw CLI::ValidationError("--resume", "not supported with --layout scannet");
+      if (args->fruxel) throw CLI::ValidationError("--fruxel", "needs --layout bop");
+      if (rgb_opt->count()) throw CLI::ValidationError("--rgb-format", "--layout scannet always stores JPEG colour");
+    } else {
+      for (const CLI::Option* opt : {labels_opt, first_opt})
+        if (opt->count()) throw CLI::ValidationError(opt->get_name(), "only applies to --layout scannet");
+    }
     const SceneSpec spec = ParseSceneSpec(args->spec);
     const DatasetGenerator generator(spec);
+    if (scannet) {
+      ScannetRenderOptions so;
+      so.output = args->output;
+      so.labels_tsv = args->labels.empty() ? DefaultScannetLabelsTsv() : std::filesystem::path(args->labels);
+      so.first_scene = args->first_scene;
+      so.threads = args->threads;
+      so.overwrite = args->overwrite;
+      so.quiet = args->quiet;
+      const GenerationSummary s = RenderScannetScans(generator, so);
+      std::printf("wrote %s/scans: %d ScanNet scan(s) (%s..%s), %d frame(s), %d annotated object(s), %zu triangles "
+                  "per scene at most, %.2f s (%.1f frames/s)\n",
+                  args->output.c_str(), s.scenes, ScannetSceneName(args->first_scene).c_str(),
+                  ScannetSceneName(args->first_scene + s.scenes - 1).c_str(), s.frames, s.annotations, s.triangles,
+                  s.seconds, s.frames / std::max(s.seconds, 1e-9));
+      exit_code = 0;
+      return;
+    }
     FruxelDatasetOptions fo;
     if (!args->fruxel) {
       for (const CLI::Option* opt : fruxel_group->get_options())
