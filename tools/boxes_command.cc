@@ -13,6 +13,7 @@
 #include "formats/scannet_io.h"
 #include "libdata/parallel.h"
 #include "libdata/scannet_boxes.h"
+#include "tools/boxes_bench.h"
 #include "tools/cli.h"
 #include "tools/progress.h"
 #include "tools/scannet_labels.h"
@@ -176,6 +177,7 @@ void AddBoxesCommand(CLI::App& app, int& exit_code) {
                 mixed);
     exit_code = 0;
   });
+  AddBoxesBench(app, exit_code);
 }
 
 }  // namespace gtforge

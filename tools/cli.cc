@@ -13,12 +13,12 @@ int RunCli(int argc, char** argv) {
   int exit_code = 0;
   AddRenderCommand(app, exit_code);
   AddScannetCommand(app, exit_code);
-  AddBoxesCommand(app, exit_code);
   AddFruxelCommand(app, exit_code);
   AddBenchCommand(app, exit_code);
   AddEvalCommand(app, exit_code);  // after AddBenchCommand: it adds `bench eval-det`
   AddKeypointsCommand(app, exit_code);  // after AddBenchCommand: it adds `bench keypoints`
   AddExportCommand(app, exit_code);
+  AddBoxesCommand(app, exit_code);  // after AddBenchCommand: it adds `bench boxes`
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -19,6 +19,6 @@ void AddEvalCommand(CLI::App& app, int& exit_code);  // after AddBenchCommand: a
 void AddKeypointsCommand(CLI::App& app, int& exit_code);  // after AddBenchCommand: adds bench keypoints
 void AddExportCommand(CLI::App& app, int& exit_code);
 void AddScannetCommand(CLI::App& app, int& exit_code);
-void AddBoxesCommand(CLI::App& app, int& exit_code);
+void AddBoxesCommand(CLI::App& app, int& exit_code);  // after AddBenchCommand: adds bench boxes
 
 }  // namespace gtforge
