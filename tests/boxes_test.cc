@@ -224,9 +224,7 @@ std::vector<double> F8(const fs::path& path, std::vector<size_t> shape) {
   const NpyArray a = ReadNpy(path);
   EXPECT_EQ(a.dtype, NpyDtype::kF8) << path;
   EXPECT_EQ(a.shape, shape) << path;
-  std::vector<double> v(a.size());
-  std::memcpy(v.data(), a.data.data(), a.data.size());
-  return v;
+  return testing::NpyValues<double>(path);
 }
 
 // Two yawed cuboids (instances 3 and 1), an unannotated point; ascii with float properties.

@@ -69,14 +69,6 @@ void ExpectNpyFile(const fs::path& path, const std::string& descr, const std::st
   EXPECT_EQ(bytes.size(), header.size() + data_bytes) << path;
 }
 
-template <typename T>
-std::vector<T> Values(const fs::path& path) {
-  const NpyArray a = ReadNpy(path);
-  std::vector<T> v(a.size());
-  EXPECT_EQ(a.data.size(), v.size() * sizeof(T)) << path;
-  std::memcpy(v.data(), a.data.data(), a.data.size());
-  return v;
-}
 
 // Hand-computed: A = [[0,-1,0,2.5],[1,0,0,-1],[0,0,1,0.25]]: x' = 2.5 - y, y' = x - 1, z' = z + 0.25.
 // Objects (rows in objectId order): 0 chair [0.5,1]x[0.25,0.75]x[0,1]; 1 table [1.5,2.5]x[0,1]x[0.5,0.75];
@@ -116,20 +108,20 @@ TEST(ScannetExport, SampleBothLayoutsEqualHandComputedValues) {
   ExpectNpyFile(mm / (s + "_aligned_bbox.npy"), "<f8", "(3, 7)", 3 * 7 * 8);
   ExpectNpyFile(mm / (s + "_axis_align_matrix.npy"), "<f8", "(4, 4)", 16 * 8);
 
-  EXPECT_EQ(Values<double>(vn / (s + "_bbox.npy")), kAligned);
-  EXPECT_EQ(Values<double>(mm / (s + "_aligned_bbox.npy")), kAligned);
-  EXPECT_EQ(Values<double>(mm / (s + "_unaligned_bbox.npy")), kUnaligned);
-  EXPECT_EQ(Values<double>(mm / (s + "_axis_align_matrix.npy")),
+  EXPECT_EQ(testing::NpyValues<double>(vn / (s + "_bbox.npy")), kAligned);
+  EXPECT_EQ(testing::NpyValues<double>(mm / (s + "_aligned_bbox.npy")), kAligned);
+  EXPECT_EQ(testing::NpyValues<double>(mm / (s + "_unaligned_bbox.npy")), kUnaligned);
+  EXPECT_EQ(testing::NpyValues<double>(mm / (s + "_axis_align_matrix.npy")),
             (std::vector<double>{0, -1, 0, 2.5, 1, 0, 0, -1, 0, 0, 1, 0.25, 0, 0, 0, 1}));
   const std::vector<uint32_t> sem = Repeat({{5, 8}, {7, 8}, {1, 4}, {0, 2}, {5, 8}});
   const std::vector<uint32_t> ins = Repeat({{1, 8}, {2, 8}, {3, 4}, {0, 2}, {4, 8}});
   for (const fs::path& d : {vn, mm}) {
-    EXPECT_EQ(Values<uint32_t>(d / (s + "_sem_label.npy")), sem);
-    EXPECT_EQ(Values<uint32_t>(d / (s + "_ins_label.npy")), ins);
+    EXPECT_EQ(testing::NpyValues<uint32_t>(d / (s + "_sem_label.npy")), sem);
+    EXPECT_EQ(testing::NpyValues<uint32_t>(d / (s + "_ins_label.npy")), ins);
   }
   // Vertices: mmdet3d's unaligned (as in the PLY), VoteNet's aligned; colours unchanged.
-  const std::vector<float> raw = Values<float>(mm / (s + "_vert.npy"));
-  const std::vector<float> al = Values<float>(vn / (s + "_vert.npy"));
+  const std::vector<float> raw = testing::NpyValues<float>(mm / (s + "_vert.npy"));
+  const std::vector<float> al = testing::NpyValues<float>(vn / (s + "_vert.npy"));
   ASSERT_EQ(raw.size(), 180u);
   ASSERT_EQ(al.size(), 180u);
   EXPECT_EQ(std::vector<float>(raw.begin(), raw.begin() + 6), (std::vector<float>{0.5f, 0.25f, 0, 200, 30, 30}));
@@ -168,7 +160,7 @@ TEST(ScannetExport, SingleLayoutsWriteIntoTheOutputFolder) {
   r = RunGtforge("scannet export " + Q(SampleScan()) + " -o " + Q(dir / "mm") + " --layout mmdet3d -q");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(testing::CountFiles(dir / "mm"), 6);
-  EXPECT_EQ(Values<double>(dir / "mm" / (std::string(kScene) + "_unaligned_bbox.npy")), kUnaligned);
+  EXPECT_EQ(testing::NpyValues<double>(dir / "mm" / (std::string(kScene) + "_unaligned_bbox.npy")), kUnaligned);
   // Existing output is not overwritten without --overwrite.
   r = RunGtforge("scannet export " + Q(SampleScan()) + " -o " + Q(dir / "mm") + " --layout mmdet3d -q");
   EXPECT_EQ(r.exit_code, 1) << r.output;
@@ -200,10 +192,10 @@ TEST(ScannetExport, SplitFileAndSeededMaxPoints) {
       EXPECT_EQ(ReadFileBytes(dir / "a" / (s + f)), ReadFileBytes(dir / "b" / (s + f))) << s << f;
     EXPECT_NE(ReadFileBytes(dir / "a" / (s + "_vert.npy")), ReadFileBytes(dir / "c" / (s + "_vert.npy")));
     // Boxes come from all the vertices.
-    EXPECT_EQ(Values<double>(dir / "a" / (s + "_bbox.npy")), kAligned);
+    EXPECT_EQ(testing::NpyValues<double>(dir / "a" / (s + "_bbox.npy")), kAligned);
     // The subset is distinct vertices, labels kept with their points.
-    const std::vector<float> v = Values<float>(dir / "a" / (s + "_vert.npy"));
-    const std::vector<uint32_t> ins = Values<uint32_t>(dir / "a" / (s + "_ins_label.npy"));
+    const std::vector<float> v = testing::NpyValues<float>(dir / "a" / (s + "_vert.npy"));
+    const std::vector<uint32_t> ins = testing::NpyValues<uint32_t>(dir / "a" / (s + "_ins_label.npy"));
     std::set<std::vector<float>> rows;
     for (int i = 0; i < 12; ++i) {
       rows.insert(std::vector<float>(v.begin() + i * 6, v.begin() + i * 6 + 6));
@@ -397,10 +389,10 @@ TEST(ScannetExport, MissingAxisAlignmentIsTheIdentityWithANote) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("note: scene0000_00: no axisAlignment"), std::string::npos) << r.output;
   const std::string s = kScene;
-  EXPECT_EQ(Values<double>(dir / "out" / "mmdet3d" / (s + "_axis_align_matrix.npy")),
+  EXPECT_EQ(testing::NpyValues<double>(dir / "out" / "mmdet3d" / (s + "_axis_align_matrix.npy")),
             (std::vector<double>{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}));
-  EXPECT_EQ(Values<double>(dir / "out" / "votenet" / (s + "_bbox.npy")), kUnaligned);
-  EXPECT_EQ(Values<double>(dir / "out" / "mmdet3d" / (s + "_aligned_bbox.npy")), kUnaligned);
+  EXPECT_EQ(testing::NpyValues<double>(dir / "out" / "votenet" / (s + "_bbox.npy")), kUnaligned);
+  EXPECT_EQ(testing::NpyValues<double>(dir / "out" / "mmdet3d" / (s + "_aligned_bbox.npy")), kUnaligned);
   // A malformed axisAlignment is an error, not the identity.
   WriteFileAtomic(scan / (s + ".txt"), "axisAlignment = 1 0 0 0 0 1 0 0 0 0 1\n");
   const auto bad = RunGtforge("scannet export " + Q(scan) + " -o " + Q(dir / "out2") + " -q");

@@ -32,14 +32,6 @@ std::string Q(const fs::path& p) { return "'" + p.string() + "'"; }
 fs::path Samples() { return testing::SourceDir() / "samples"; }
 std::string Stem(int im) { return std::string(6 - std::to_string(im).size(), '0') + std::to_string(im); }
 
-template <typename T>
-std::vector<T> Values(const fs::path& path) {
-  const NpyArray a = ReadNpy(path);
-  std::vector<T> v(a.size());
-  EXPECT_EQ(a.data.size(), v.size() * sizeof(T)) << path;
-  std::memcpy(v.data(), a.data.data(), a.data.size());
-  return v;
-}
 
 // The sample spec with absolute model paths and depth_scale 1 (BOP depth PNG in mm, like .sens).
 json TestSpec() {
@@ -101,8 +93,8 @@ TEST(ScannetRender, ExportGivesTheKnownBoxesAndSensMatchesTheBopRender) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("3 box(es) of the 18 classes; 0 object(s) skipped"), std::string::npos) << r.output;
   const std::vector<std::array<double, 6>> world = KnownWorldBoxes(spec);
-  ExpectBoxes(Values<double>(dir / "exp" / "votenet" / "scene0000_00_bbox.npy"), world, kNyu40);
-  ExpectBoxes(Values<double>(dir / "exp" / "mmdet3d" / "scene0000_00_aligned_bbox.npy"), world, kNyu40);
+  ExpectBoxes(testing::NpyValues<double>(dir / "exp" / "votenet" / "scene0000_00_bbox.npy"), world, kNyu40);
+  ExpectBoxes(testing::NpyValues<double>(dir / "exp" / "mmdet3d" / "scene0000_00_aligned_bbox.npy"), world, kNyu40);
 
   // Per-vertex labels and instance ids: each object's mesh vertices, then the plane's 4, unannotated.
   std::vector<uint32_t> want_sem, want_ins;
@@ -114,8 +106,8 @@ TEST(ScannetRender, ExportGivesTheKnownBoxesAndSensMatchesTheBopRender) {
   }
   want_sem.insert(want_sem.end(), 4, 0);
   want_ins.insert(want_ins.end(), 4, 0);
-  EXPECT_EQ(Values<uint32_t>(dir / "exp" / "votenet" / "scene0000_00_sem_label.npy"), want_sem);
-  EXPECT_EQ(Values<uint32_t>(dir / "exp" / "votenet" / "scene0000_00_ins_label.npy"), want_ins);
+  EXPECT_EQ(testing::NpyValues<uint32_t>(dir / "exp" / "votenet" / "scene0000_00_sem_label.npy"), want_sem);
+  EXPECT_EQ(testing::NpyValues<uint32_t>(dir / "exp" / "votenet" / "scene0000_00_ins_label.npy"), want_ins);
 
   // Alignment: a yaw + translation (world +z up); it maps the raw mesh onto the world boxes (above),
   // and the raw frame is not the world frame.
@@ -126,7 +118,7 @@ TEST(ScannetRender, ExportGivesTheKnownBoxesAndSensMatchesTheBopRender) {
   EXPECT_EQ(A.row(2).head<3>(), Eigen::RowVector3d(0, 0, 1));
   EXPECT_EQ(A.row(3), Eigen::RowVector4d(0, 0, 0, 1));
   EXPECT_GT((A - Eigen::Matrix4d::Identity()).cwiseAbs().maxCoeff(), 0.1);
-  EXPECT_EQ(Values<double>(dir / "exp" / "mmdet3d" / "scene0000_00_axis_align_matrix.npy"),
+  EXPECT_EQ(testing::NpyValues<double>(dir / "exp" / "mmdet3d" / "scene0000_00_axis_align_matrix.npy"),
             std::vector<double>(a.begin(), a.end()));
 
   // .sens against the same spec rendered as BOP (depth PNG in mm, scene_camera poses).
@@ -183,7 +175,7 @@ TEST(ScannetRender, ExportGivesTheKnownBoxesAndSensMatchesTheBopRender) {
   // gtforge boxes on the synthetic scan recovers the table's yaw (0.6435 rad) and size 1.0 x 0.7 x 0.5.
   r = RunGtforge("boxes " + Q(scan) + " -o " + Q(dir / "boxes") + " -q");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const std::vector<double> up = Values<double>(dir / "boxes" / "scene0000_00_upright.npy");
+  const std::vector<double> up = testing::NpyValues<double>(dir / "boxes" / "scene0000_00_upright.npy");
   ASSERT_EQ(up.size(), 3u * 8);
   EXPECT_NEAR(up[6], std::atan2(0.6, 0.8), 1e-5);
   EXPECT_NEAR(up[3], 1.0, 1e-5);
@@ -235,10 +227,10 @@ TEST(ScannetRender, CommittedSampleScanHasTheKnownBoxesAndIsReproducible) {
   auto r = RunGtforge("scannet export " + Q(sample) + " -o " + Q(dir / "exp") + " -q");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   json spec = TestSpec();
-  ExpectBoxes(Values<double>(dir / "exp" / "scene0001_00_bbox.npy"), KnownWorldBoxes(spec), kNyu40);
+  ExpectBoxes(testing::NpyValues<double>(dir / "exp" / "scene0001_00_bbox.npy"), KnownWorldBoxes(spec), kNyu40);
   // Hand-computed for the table (1.0 x 0.7 x 0.5 box at yaw atan2(0.6, 0.8), centre (0.2, 0.3, 0.25)):
   // dx = 1.0*0.8 + 0.7*0.6, dy = 1.0*0.6 + 0.7*0.8.
-  const std::vector<double> b = Values<double>(dir / "exp" / "scene0001_00_bbox.npy");
+  const std::vector<double> b = testing::NpyValues<double>(dir / "exp" / "scene0001_00_bbox.npy");
   EXPECT_NEAR(b[3], 1.22, 2e-6);
   EXPECT_NEAR(b[4], 1.16, 2e-6);
   EXPECT_NEAR(b[7 + 3], 0.6, 2e-6);  // the cabinet: 0.6 x 0.42 x 0.3, not rotated

@@ -1,8 +1,13 @@
 // Helpers shared by the tests: temporary folders, running the CLI, paths to test inputs.
 #pragma once
 
+#include <cstring>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
+#include <vector>
+
+#include "formats/npy.h"
 
 namespace gtforge::testing {
 
@@ -33,5 +38,16 @@ std::filesystem::path AssimpModelsDir();  // Debian's assimp-testmodels
 
 // Number of regular files below `dir` (recursively); 0 when it does not exist.
 int CountFiles(const std::filesystem::path& dir);
+
+// The values of an .npy file as T (whose size must match the file's dtype); throws otherwise.
+template <typename T>
+std::vector<T> NpyValues(const std::filesystem::path& path) {
+  const NpyArray a = ReadNpy(path);
+  std::vector<T> v(a.size());
+  if (a.data.size() != v.size() * sizeof(T))
+    throw std::runtime_error(path.string() + ": element size is not " + std::to_string(sizeof(T)));
+  std::memcpy(v.data(), a.data.data(), a.data.size());
+  return v;
+}
 
 }  // namespace gtforge::testing
