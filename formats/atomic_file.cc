@@ -14,12 +14,15 @@ namespace gtforge {
 
 namespace fs = std::filesystem;
 
-void WriteFileAtomic(const fs::path& path, std::string_view bytes) {
+fs::path TempPathBeside(const fs::path& path) {
   static std::atomic<unsigned> counter{0};
+  return path.parent_path() /
+         ("." + path.filename().string() + ".tmp" + std::to_string(getpid()) + "_" + std::to_string(counter++));
+}
+
+void WriteFileAtomic(const fs::path& path, std::string_view bytes) {
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
-  const fs::path tmp = path.parent_path() /
-      ("." + path.filename().string() + ".tmp" + std::to_string(getpid()) + "_" +
-       std::to_string(counter++));
+  const fs::path tmp = TempPathBeside(path);
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error(path.string() + ": cannot create: " + std::strerror(errno));
   size_t done = 0;

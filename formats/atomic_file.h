@@ -12,6 +12,10 @@ namespace gtforge {
 // std::runtime_error naming the path on failure.
 void WriteFileAtomic(const std::filesystem::path& path, std::string_view bytes);
 
+// A fresh temporary name beside `path` (".{name}.tmp{pid}_{n}"), for writers that stream into a
+// file and rename it onto `path` when done (WriteFileAtomic, SensWriter).
+std::filesystem::path TempPathBeside(const std::filesystem::path& path);
+
 // Whole file as bytes; throws std::runtime_error naming the path if it cannot be read.
 std::string ReadFileBytes(const std::filesystem::path& path);
 

@@ -1,12 +1,12 @@
 #include "formats/sens_io.h"
 
-#include <unistd.h>
 #include <zlib.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+
+#include "formats/atomic_file.h"
 
 namespace gtforge {
 
@@ -206,10 +206,8 @@ std::string EncodeSensDepth(const Image16& depth, int level) {
 
 SensWriter::SensWriter(const fs::path& path, const SensHeader& header) : path_(path), header_(header) {
   CheckHeader(path, header);
-  static std::atomic<unsigned> counter{0};
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
-  temp_ = path.parent_path() /
-          ("." + path.filename().string() + ".tmp" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+  temp_ = TempPathBeside(path);
   out_.open(temp_, std::ios::binary | std::ios::trunc);
   if (!out_) throw std::runtime_error(path.string() + ": cannot create " + temp_.string());
   const uint32_t version = kSensVersion;

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
+#include <string_view>
+#include <utility>
+#include <vector>
 
 namespace gtforge {
 
@@ -38,5 +41,23 @@ class Random {
   }
   uint64_t state_;
 };
+
+// A stable 64-bit key for a name (FNV-1a), e.g. Random::For({seed, NameKey(scene)}).
+inline uint64_t NameKey(std::string_view name) {
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : name) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+// min(m, n) distinct indices of [0, n) in draw order: the first steps of a Fisher-Yates shuffle
+// (step i swaps position i with a uniform position in [i, n)).
+inline std::vector<uint32_t> RandomSubset(size_t n, size_t m, Random& rng) {
+  std::vector<uint32_t> idx(n);
+  for (size_t i = 0; i < n; ++i) idx[i] = static_cast<uint32_t>(i);
+  m = m < n ? m : n;
+  for (size_t i = 0; i < m; ++i) std::swap(idx[i], idx[i + rng.Below(n - i)]);
+  idx.resize(m);
+  return idx;
+}
 
 }  // namespace gtforge

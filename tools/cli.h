@@ -19,5 +19,9 @@ void AddEvalCommand(CLI::App& app, int& exit_code);  // after AddBenchCommand: a
 void AddKeypointsCommand(CLI::App& app, int& exit_code);  // after AddBenchCommand: adds bench keypoints
 void AddExportCommand(CLI::App& app, int& exit_code);
 void AddScannetCommand(CLI::App& app, int& exit_code);
+// `scannet images` under the `scannet` command (AddScannetCommand calls it).
+void AddScannetImagesCommand(CLI::App& scannet, int& exit_code);
+// `bench scannet` (after AddBenchCommand).
+void AddScannetBench(CLI::App& app, int& exit_code);
 
 }  // namespace gtforge

@@ -6,7 +6,6 @@
 #include <iostream>
 #include <map>
 #include <memory>
-#include <set>
 #include <stdexcept>
 
 #include "formats/atomic_file.h"
@@ -17,6 +16,7 @@
 #include "libdata/scannet_boxes.h"
 #include "tools/cli.h"
 #include "tools/progress.h"
+#include "tools/scannet_scan_list.h"
 
 namespace gtforge {
 namespace fs = std::filesystem;
@@ -42,17 +42,6 @@ fs::path DefaultLabelsTsv() {
   throw std::runtime_error(std::string("cannot find the repository's samples/scannet/") + kLabelsTsvName +
                            "; pass --labels PATH/scannetv2-labels.combined.tsv");
 }
-
-uint64_t Fnv1a(const std::string& s) {
-  uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
-
-struct ScanJob {
-  std::string scene;
-  fs::path folder;
-};
 
 struct ScanResult {
   size_t vertices = 0, written_vertices = 0, boxes = 0;
@@ -92,19 +81,15 @@ void AddScannetCommand(CLI::App& app, int& exit_code) {
       "  gtforge scannet export --scans-root /data/scannet/scans --split scannetv2_val.txt -o out/val\n"
       "Exit codes: 0 ok, 1 bad input (nothing is written), 2 usage error.");
   struct Args {
-    std::vector<std::string> scans;
-    std::string scans_root, split, output, layout = "votenet", labels;
+    ScannetScanArgs scans;
+    std::string output, layout = "votenet", labels;
     long long max_points = 0;
     uint64_t seed = 0;
     int threads = DefaultThreadCount();
     bool overwrite = false, quiet = false;
   };
   auto args = std::make_shared<Args>();
-  cmd->add_option("scans", args->scans, "scan folders (SCAN_DIR...)");
-  auto* root_opt = cmd->add_option("--scans-root", args->scans_root, "folder holding the scan folders (with --split)");
-  auto* split_opt = cmd->add_option("--split", args->split, "split file: one scene name per line (with --scans-root)");
-  root_opt->needs(split_opt);
-  split_opt->needs(root_opt);
+  AddScannetScanOptions(cmd, args->scans);
   cmd->add_option("-o,--output", args->output, "output folder")->required();
   cmd->add_option("--layout", args->layout, "votenet (default), mmdet3d or both")
       ->check(CLI::IsMember({"votenet", "mmdet3d", "both"}));
@@ -118,24 +103,7 @@ void AddScannetCommand(CLI::App& app, int& exit_code) {
   cmd->add_flag("-q,--quiet", args->quiet, "no progress");
   cmd->callback([args, &exit_code] {
     const Args& a = *args;
-    if (a.scans.empty() == a.scans_root.empty())
-      throw CLI::ValidationError("scannet export", "give either SCAN_DIR... or --scans-root DIR --split FILE");
-    std::vector<ScanJob> jobs;
-    if (!a.scans_root.empty()) {
-      for (const std::string& s : ReadScannetSplit(a.split)) jobs.push_back({s, fs::path(a.scans_root) / s});
-      if (jobs.empty()) throw std::runtime_error(a.split + ": no scene names");
-    } else {
-      for (const std::string& s : a.scans) {
-        fs::path p(s);
-        if (p.filename().empty()) p = p.parent_path();
-        jobs.push_back({p.filename().string(), p});
-      }
-    }
-    {
-      std::set<std::string> seen;
-      for (const ScanJob& j : jobs)
-        if (!seen.insert(j.scene).second) throw std::runtime_error("scene " + j.scene + " is given twice");
-    }
+    const std::vector<ScannetScanFolder> jobs = ResolveScannetScans("scannet export", a.scans);
     const fs::path labels_path = a.labels.empty() ? DefaultLabelsTsv() : fs::path(a.labels);
     const ScannetLabelMap label_map = ReadScannetLabelMap(labels_path);
 
@@ -156,7 +124,7 @@ void AddScannetCommand(CLI::App& app, int& exit_code) {
       return files;
     };
     if (!a.overwrite)
-      for (const ScanJob& j : jobs)
+      for (const ScannetScanFolder& j : jobs)
         for (const fs::path& f : names(j.scene))
           if (fs::exists(out / f))
             throw std::runtime_error((out / f).lexically_normal().string() + " exists; pass --overwrite to replace it");
@@ -179,7 +147,7 @@ void AddScannetCommand(CLI::App& app, int& exit_code) {
     try {
       Progress progress("scannet export", static_cast<long long>(jobs.size()), a.quiet);
       ParallelFor(static_cast<int>(jobs.size()), a.threads, [&](int ji) {
-        const ScanJob& job = jobs[ji];
+        const ScannetScanFolder& job = jobs[ji];
         const ScannetRawScan raw = ReadScannetScan(job.folder);
         if (!raw.has_axis_align)
           notes[ji] = "note: " + job.scene + ": no axisAlignment in " + ScannetMetaPath(job.folder, job.scene).string() +
@@ -194,12 +162,8 @@ void AddScannetCommand(CLI::App& app, int& exit_code) {
         std::vector<uint32_t> keep;
         const bool subset = a.max_points > 0 && n > static_cast<size_t>(a.max_points);
         if (subset) {
-          std::vector<uint32_t> idx(n);
-          for (size_t i = 0; i < n; ++i) idx[i] = static_cast<uint32_t>(i);
-          Random rng = Random::For({a.seed, Fnv1a(job.scene)});
-          const size_t m = static_cast<size_t>(a.max_points);
-          for (size_t i = 0; i < m; ++i) std::swap(idx[i], idx[i + rng.Below(n - i)]);
-          keep.assign(idx.begin(), idx.begin() + static_cast<long>(m));
+          Random rng = Random::For({a.seed, NameKey(job.scene)});
+          keep = RandomSubset(n, static_cast<size_t>(a.max_points), rng);
         }
         auto pick6 = [&](const std::vector<float>& v) {
           if (!subset) return v;
@@ -244,7 +208,7 @@ void AddScannetCommand(CLI::App& app, int& exit_code) {
         progress.Advance();
       });
       progress.Finish();
-      for (const ScanJob& j : jobs)
+      for (const ScannetScanFolder& j : jobs)
         for (const fs::path& f : names(j.scene)) {
           fs::create_directories((out / f).parent_path());
           fs::rename(staging / f, out / f);
@@ -282,6 +246,7 @@ void AddScannetCommand(CLI::App& app, int& exit_code) {
     }
     exit_code = 0;
   });
+  AddScannetImagesCommand(*scannet, exit_code);
 }
 
 }  // namespace gtforge

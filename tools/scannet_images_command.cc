@@ -1,0 +1,316 @@
+// gtforge scannet images: ScanNet `.sens` streams -> the posed-image layout of mmdet3d's
+// data/scannet/extract_posed_images.py (read by ImVoxelNet), with a reproducible frame choice,
+// invalid poses dropped, optional depth PNGs and a JSON index per scene (DESIGN.md §3.3).
+#include <unistd.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cstdio>
+#include <functional>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "formats/atomic_file.h"
+#include "formats/image_io.h"
+#include "formats/scannet_io.h"
+#include "formats/sens_io.h"
+#include "libdata/parallel.h"
+#include "libdata/random.h"
+#include "tools/cli.h"
+#include "tools/progress.h"
+#include "tools/scannet_scan_list.h"
+
+namespace gtforge {
+namespace fs = std::filesystem;
+
+namespace {
+
+// Which valid frames to export: every `every`-th .sens frame index when every > 0, else a seeded
+// subset of `frames` of them (all when frames == 0 or there are fewer).
+struct FrameRule {
+  size_t frames = 300;
+  uint64_t seed = 0;
+  size_t every = 0;
+};
+
+struct ChosenFrame {
+  uint64_t sens_index = 0;
+  SensMatrix camera_to_world;
+  uint64_t timestamp_color = 0, timestamp_depth = 0;
+};
+
+struct ScenePlan {
+  ScannetScanFolder scan;
+  fs::path sens;
+  SensHeader header;
+  uint64_t invalid_poses = 0;
+  std::vector<ChosenFrame> chosen;  // ascending .sens index; output image i is chosen[i]
+  std::array<double, 16> axis_align{};
+  std::string axis_align_note;  // empty when the meta file has an axisAlignment
+};
+
+std::string FrameName(size_t i, const char* ext) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "%05zu%s", i, ext);
+  return name;
+}
+
+// A 4x4 row-major matrix as np.savetxt(f, row[np.newaxis], fmt='%f') writes it row by row.
+template <typename T>
+std::string MatrixText(const T* m) {
+  std::string out;
+  char line[256];
+  for (int r = 0; r < 4; ++r) {
+    std::snprintf(line, sizeof(line), "%f %f %f %f\n", static_cast<double>(m[4 * r]), static_cast<double>(m[4 * r + 1]),
+                  static_cast<double>(m[4 * r + 2]), static_cast<double>(m[4 * r + 3]));
+    out += line;
+  }
+  return out;
+}
+
+nlohmann::json MatrixJson(const SensMatrix& m) { return std::vector<double>(m.begin(), m.end()); }
+
+// Pass 1: every frame's pose (payloads skipped; a truncated file fails here, before any output),
+// then the chosen frames; and the scan's axis alignment.
+ScenePlan PlanScene(const ScannetScanFolder& scan, const FrameRule& rule) {
+  ScenePlan plan;
+  plan.scan = scan;
+  plan.sens = scan.folder / (scan.scene + ".sens");
+  SensReader reader(plan.sens);
+  plan.header = reader.header();
+  std::vector<ChosenFrame> valid;
+  SensFrame f;
+  while (reader.Next(f, SensPayload::kNone)) {
+    if (!SensPoseIsValid(f.camera_to_world)) {
+      ++plan.invalid_poses;
+      continue;
+    }
+    const uint64_t index = reader.next_frame() - 1;
+    if (rule.every > 0 && index % rule.every != 0) continue;
+    valid.push_back({index, f.camera_to_world, f.timestamp_color, f.timestamp_depth});
+  }
+  if (rule.every == 0 && rule.frames > 0 && rule.frames < valid.size()) {
+    Random rng = Random::For({rule.seed, NameKey(scan.scene)});
+    std::vector<uint32_t> pick = RandomSubset(valid.size(), rule.frames, rng);
+    std::sort(pick.begin(), pick.end());
+    for (uint32_t i : pick) plan.chosen.push_back(valid[i]);
+  } else {
+    plan.chosen = std::move(valid);
+  }
+  const fs::path meta = ScannetMetaPath(scan.folder, scan.scene);
+  if (!fs::exists(meta)) {
+    plan.axis_align_note = "no meta file " + meta.string() + "; axis_align_matrix is the identity";
+  } else if (!ReadScannetAxisAlignment(meta, plan.axis_align)) {
+    plan.axis_align_note = "no axisAlignment in " + meta.string() + "; axis_align_matrix is the identity";
+  }
+  if (!plan.axis_align_note.empty())
+    for (int k = 0; k < 16; ++k) plan.axis_align[k] = k % 5 == 0 ? 1.0 : 0.0;
+  return plan;
+}
+
+nlohmann::json SceneIndex(const ScenePlan& plan, const FrameRule& rule, bool depth) {
+  using nlohmann::json;
+  const SensHeader& h = plan.header;
+  json selection;
+  if (rule.every > 0) selection = {{"rule", "every"}, {"every", rule.every}};
+  else if (rule.frames > 0) selection = {{"rule", "seeded subset"}, {"frames", rule.frames}, {"seed", rule.seed}};
+  else selection = {{"rule", "all"}};
+  json images = json::array();
+  for (size_t i = 0; i < plan.chosen.size(); ++i) {
+    const ChosenFrame& c = plan.chosen[i];
+    Eigen::Matrix4d world_from_cam;
+    for (int k = 0; k < 16; ++k) world_from_cam(k / 4, k % 4) = c.camera_to_world[k];
+    const Eigen::Matrix4d cam_from_world = world_from_cam.inverse();
+    std::vector<double> w2c(16);
+    for (int k = 0; k < 16; ++k) w2c[k] = cam_from_world(k / 4, k % 4);
+    json im = {{"image", FrameName(i, ".jpg")},
+               {"pose", FrameName(i, ".txt")},
+               {"sens_frame", c.sens_index},
+               {"timestamp_color", c.timestamp_color},
+               {"timestamp_depth", c.timestamp_depth},
+               {"camera_to_world", MatrixJson(c.camera_to_world)},
+               {"world_to_camera", w2c}};
+    if (depth) im["depth"] = FrameName(i, ".png");
+    images.push_back(std::move(im));
+  }
+  json j = {{"format", "gtforge scannet images 1"},
+            {"scene", plan.scan.scene},
+            {"sens", plan.sens.string()},
+            {"sens_frames", h.num_frames},
+            {"invalid_poses", plan.invalid_poses},
+            {"selection", selection},
+            {"color_width", h.color_width},
+            {"color_height", h.color_height},
+            {"depth_width", h.depth_width},
+            {"depth_height", h.depth_height},
+            {"depth_shift", h.depth_shift},
+            {"intrinsic_color", MatrixJson(h.intrinsic_color)},
+            {"intrinsic_depth", MatrixJson(h.intrinsic_depth)},
+            {"axis_align_matrix", std::vector<double>(plan.axis_align.begin(), plan.axis_align.end())},
+            {"axis_align_note", plan.axis_align_note},
+            {"images", images}};
+  return j;
+}
+
+struct PendingFrame {
+  size_t out_index;
+  uint64_t sens_index;
+  SensFrame frame;
+};
+
+void WriteFrame(const ScenePlan& plan, const fs::path& dir, const PendingFrame& p, bool depth) {
+  const std::string& jpeg = p.frame.color_bytes;
+  if (jpeg.size() < 3 || static_cast<unsigned char>(jpeg[0]) != 0xFF || static_cast<unsigned char>(jpeg[1]) != 0xD8 ||
+      static_cast<unsigned char>(jpeg[2]) != 0xFF)
+    throw std::runtime_error(plan.sens.string() + ": frame " + std::to_string(p.sens_index) +
+                             ": colour bytes are not a JPEG (expected them to start with FF D8 FF)");
+  WriteFileAtomic(dir / FrameName(p.out_index, ".jpg"), jpeg);
+  WriteFileAtomic(dir / FrameName(p.out_index, ".txt"), MatrixText(p.frame.camera_to_world.data()));
+  if (depth) {
+    const Image16 d =
+        DecodeSensDepth(plan.header, p.frame.depth_bytes, plan.sens.string() + ": frame " + std::to_string(p.sens_index));
+    WritePng16(dir / FrameName(p.out_index, ".png"), d);
+  }
+}
+
+// Pass 2: streams the file again and writes the chosen frames into `dir`, `threads` at a time.
+void ExportScene(const ScenePlan& plan, const FrameRule& rule, const fs::path& dir, bool depth, int threads,
+                 const std::function<void(size_t)>& advance) {
+  fs::create_directories(dir);
+  WriteFileAtomic(dir / "intrinsic.txt", MatrixText(plan.header.intrinsic_color.data()));
+  SensReader reader(plan.sens);
+  const SensPayload payload = depth ? SensPayload::kColorAndDepth : SensPayload::kColor;
+  const size_t batch_size = 8 * static_cast<size_t>(threads);
+  std::vector<PendingFrame> batch;
+  auto flush = [&] {
+    ParallelFor(static_cast<int>(batch.size()), threads, [&](int i) { WriteFrame(plan, dir, batch[i], depth); });
+    advance(batch.size());
+    batch.clear();
+  };
+  size_t next = 0;  // position in plan.chosen
+  SensFrame f;
+  while (next < plan.chosen.size()) {
+    const uint64_t index = reader.next_frame();
+    const bool wanted = plan.chosen[next].sens_index == index;
+    if (!reader.Next(f, wanted ? payload : SensPayload::kNone))
+      throw std::runtime_error(plan.sens.string() + ": ended before frame " + std::to_string(plan.chosen[next].sens_index) +
+                               " (the file changed while reading?)");
+    if (!wanted) continue;
+    batch.push_back({next++, index, std::move(f)});
+    if (batch.size() == batch_size) flush();
+  }
+  flush();
+  WriteFileAtomic(dir / "index.json", SceneIndex(plan, rule, depth).dump(1) + "\n");
+}
+
+}  // namespace
+
+void AddScannetImagesCommand(CLI::App& scannet, int& exit_code) {
+  auto* cmd = scannet.add_subcommand(
+      "images", "Scan .sens streams -> posed images (mmdet3d / ImVoxelNet layout) with a JSON index per scene.");
+  cmd->footer(
+      "Each SCAN_DIR is a raw ScanNet scan folder named after its scene holding {scene}.sens (v4, jpeg colour,\n"
+      "zlib depth) and {scene}.txt (its axisAlignment goes into the index; the identity, with a note, when absent).\n"
+      "Output, per scene (the files of mmdet3d's data/scannet/extract_posed_images.py, which ImVoxelNet reads):\n"
+      "  OUT/{scene}/{i:05d}.jpg    colour frame i, the .sens JPEG bytes as stored (not re-encoded)\n"
+      "  OUT/{scene}/{i:05d}.txt    its camera_to_world 4x4 (world_from_cam, metres), rows of \"%f %f %f %f\"\n"
+      "  OUT/{scene}/intrinsic.txt  the 4x4 colour intrinsic (K in the top-left 3x3), same text format\n"
+      "  OUT/{scene}/{i:05d}.png    with --depth: 16-bit depth as stored (depth / depth_shift = metres)\n"
+      "  OUT/{scene}/index.json     scene, sens, sens_frames, invalid_poses, selection, color/depth size,\n"
+      "                             depth_shift, intrinsic_color, intrinsic_depth, axis_align_matrix (16 numbers,\n"
+      "                             row-major), axis_align_note, images: [{image, pose, depth, sens_frame,\n"
+      "                             timestamp_color, timestamp_depth, camera_to_world, world_to_camera}]\n"
+      "Frames i = 0, 1, ... are the chosen frames in .sens order; sens_frame is the index in the .sens file.\n"
+      "Frames with an invalid pose (any non-finite entry; ScanNet writes -inf) are dropped and counted.\n"
+      "--frames N --seed S: a seeded random subset of N of the valid frames (all when fewer; 0 = all), drawn\n"
+      "from (seed, scene) -- mmdet3d's unseeded --max-images-per-scene 300 made reproducible.\n"
+      "--every K: the valid frames whose .sens index is a multiple of K.\n"
+      "An existing OUT/{scene} is an error; --overwrite replaces the whole folder. Bad input writes nothing.\n"
+      "Example:\n"
+      "  gtforge scannet images /data/scannet/scans/scene0000_00 -o posed_images --frames 300 --seed 0\n"
+      "  gtforge scannet images --scans-root /data/scannet/scans --split scannetv2_val.txt -o posed_images --every 20\n"
+      "Exit codes: 0 ok, 1 bad input (nothing is written), 2 usage error.");
+  struct Args {
+    ScannetScanArgs scans;
+    std::string output;
+    FrameRule rule;
+    bool depth = false, overwrite = false, quiet = false;
+    int threads = DefaultThreadCount();
+  };
+  auto args = std::make_shared<Args>();
+  AddScannetScanOptions(cmd, args->scans);
+  cmd->add_option("-o,--output", args->output, "output folder (mmdet3d: data/scannet/posed_images)")->required();
+  auto* frames = cmd->add_option("--frames", args->rule.frames, "frames per scene, a seeded subset (default 300; 0 = all)");
+  cmd->add_option("--seed", args->rule.seed, "seed of the --frames subset (default 0)");
+  cmd->add_option("--every", args->rule.every, "every K-th .sens frame instead of a subset")
+      ->check(CLI::PositiveNumber)
+      ->excludes(frames);
+  cmd->add_flag("--depth", args->depth, "also write {i:05d}.png depth (uint16, depth_shift units)");
+  cmd->add_option("-j,--threads", args->threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
+  cmd->add_flag("--overwrite", args->overwrite, "replace existing scene folders");
+  cmd->add_flag("-q,--quiet", args->quiet, "no progress");
+  cmd->callback([args, &exit_code] {
+    const Args& a = *args;
+    const std::vector<ScannetScanFolder> scans = ResolveScannetScans("scannet images", a.scans);
+    const fs::path out(a.output);
+    if (!a.overwrite)
+      for (const ScannetScanFolder& s : scans)
+        if (fs::exists(out / s.scene))
+          throw std::runtime_error((out / s.scene).string() + " exists; pass --overwrite to replace the folder");
+    const int outer = std::min<int>(a.threads, static_cast<int>(scans.size()));
+    const int inner = std::max(1, a.threads / outer);
+
+    std::vector<ScenePlan> plans(scans.size());
+    ParallelFor(static_cast<int>(scans.size()), outer, [&](int i) { plans[i] = PlanScene(scans[i], a.rule); });
+    size_t total = 0;
+    for (const ScenePlan& p : plans) total += p.chosen.size();
+
+    // Everything goes to a staging folder and is moved into place only when every scene
+    // succeeded: bad input leaves nothing behind.
+    const bool out_existed = fs::exists(out);
+    const fs::path staging = out / (".gtforge-scannet-images-staging-" + std::to_string(::getpid()));
+    try {
+      Progress progress("scannet images", static_cast<long long>(total), a.quiet);
+      std::mutex progress_mutex;
+      auto advance = [&](size_t n) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        progress.Advance(static_cast<long long>(n));
+      };
+      ParallelFor(static_cast<int>(plans.size()), outer, [&](int i) {
+        ExportScene(plans[i], a.rule, staging / plans[i].scan.scene, a.depth, inner, advance);
+      });
+      progress.Finish();
+      for (const ScenePlan& p : plans) {
+        const fs::path dst = out / p.scan.scene, old = staging / (".replaced-" + p.scan.scene);
+        if (fs::exists(dst)) fs::rename(dst, old);
+        fs::rename(staging / p.scan.scene, dst);
+      }
+      fs::remove_all(staging);
+    } catch (...) {
+      std::error_code ec;
+      fs::remove_all(staging, ec);
+      if (!out_existed) fs::remove(out, ec);  // only when empty
+      throw;
+    }
+
+    uint64_t invalid = 0;
+    for (const ScenePlan& p : plans) {
+      invalid += p.invalid_poses;
+      if (!p.axis_align_note.empty()) std::cerr << "note: " << p.scan.scene << ": " << p.axis_align_note << "\n";
+    }
+    std::printf("wrote %s: %zu scene(s), %zu image(s)%s; %llu frame(s) with invalid poses dropped\n",
+                out.string().c_str(), plans.size(), total, a.depth ? " with depth" : "",
+                static_cast<unsigned long long>(invalid));
+    for (const ScenePlan& p : plans)
+      if (p.invalid_poses > 0)
+        std::printf("  %s: %llu of %llu frames have invalid poses\n", p.scan.scene.c_str(),
+                    static_cast<unsigned long long>(p.invalid_poses),
+                    static_cast<unsigned long long>(p.header.num_frames));
+    exit_code = 0;
+  });
+}
+
+}  // namespace gtforge
