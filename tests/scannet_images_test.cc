@@ -283,5 +283,14 @@ TEST(ScannetImages, BadInputWritesNothing) {
   EXPECT_NE(r.output.find("scene0002_00.sens: no such .sens file"), std::string::npos) << r.output;
 }
 
+TEST(ScannetImages, BenchRunsOnASmallScan) {
+  auto r = RunGtforge("bench scannet --vertices 3000 --frames 20 --images 5 --repeats 1 -j 2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* row : {"scannet export --layout votenet", "scannet export --layout mmdet3d",
+                          "scannet images --frames 5 ", "scannet images --frames 5 --depth", "scannet images --frames 0 ",
+                          "scannet images --frames 0 --depth", "  20 images", "exported image counts and JPEG bytes as stored: yes"})
+    EXPECT_NE(r.output.find(row), std::string::npos) << row << "\n" << r.output;
+}
+
 }  // namespace
 }  // namespace gtforge

@@ -15,6 +15,7 @@ int RunCli(int argc, char** argv) {
   AddScannetCommand(app, exit_code);
   AddFruxelCommand(app, exit_code);
   AddBenchCommand(app, exit_code);
+  AddScannetBench(app, exit_code);  // after AddBenchCommand: it adds `bench scannet`
   AddEvalCommand(app, exit_code);  // after AddBenchCommand: it adds `bench eval-det`
   AddKeypointsCommand(app, exit_code);  // after AddBenchCommand: it adds `bench keypoints`
   AddExportCommand(app, exit_code);

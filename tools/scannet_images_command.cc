@@ -172,7 +172,7 @@ void WriteFrame(const ScenePlan& plan, const fs::path& dir, const PendingFrame& 
   if (depth) {
     const Image16 d =
         DecodeSensDepth(plan.header, p.frame.depth_bytes, plan.sens.string() + ": frame " + std::to_string(p.sens_index));
-    WritePng16(dir / FrameName(p.out_index, ".png"), d);
+    WritePng16(dir / FrameName(p.out_index, ".png"), d, /*compression=*/1);  // lossless; level 3 takes 1.5x as long
   }
 }
 

@@ -1,0 +1,364 @@
+// gtforge bench scannet: a ScanNet-sized synthetic scan (binary _vh_clean_2.ply with colours,
+// segs, aggregation, meta with axisAlignment, and a .sens of 1296x968 JPEG / 640x480 zlib depth
+// frames) built in a temporary folder; `scannet export` and `scannet images` timed end to end
+// (in process, as the CLI runs them) next to the I/O floor measured in the same run: reading the
+// same bytes sequentially, plus zlib decode alone for depth.
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "formats/atomic_file.h"
+#include "formats/image_io.h"
+#include "formats/scannet_io.h"
+#include "formats/sens_io.h"
+#include "libdata/parallel.h"
+#include "libdata/random.h"
+#include "tools/bench_timing.h"
+#include "tools/cli.h"
+
+namespace gtforge {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kScene = "scene0000_00";
+
+struct FrameSpan {
+  uint64_t offset = 0, color = 0, depth = 0;  // frame start in the .sens; payload sizes
+};
+
+struct BenchScan {
+  fs::path folder;
+  std::vector<fs::path> export_inputs;  // the four files `scannet export` reads
+  std::vector<FrameSpan> frames;
+  std::vector<std::string> jpegs, depths;  // the distinct payloads, frame i uses [i % size]
+  SensHeader header;
+  size_t invalid = 0;
+};
+
+// The ScanNet mesh layout: binary little-endian vertex x y z red green blue alpha, faces.
+void WriteScannetPly(const fs::path& path, const std::vector<float>& xyz, const std::vector<uint8_t>& rgb,
+                     const std::vector<std::array<int, 3>>& faces) {
+  const size_t n = xyz.size() / 3;
+  std::string out = "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(n) +
+                    "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar green\n"
+                    "property uchar blue\nproperty uchar alpha\nelement face " + std::to_string(faces.size()) +
+                    "\nproperty list uchar int vertex_indices\nend_header\n";
+  out.reserve(out.size() + n * 16 + faces.size() * 13);
+  for (size_t i = 0; i < n; ++i) {
+    out.append(reinterpret_cast<const char*>(&xyz[3 * i]), 12);
+    out.append(reinterpret_cast<const char*>(&rgb[3 * i]), 3);
+    out += static_cast<char>(255);
+  }
+  for (const auto& f : faces) {
+    out += static_cast<char>(3);
+    out.append(reinterpret_cast<const char*>(f.data()), 12);
+  }
+  WriteFileAtomic(path, out);
+}
+
+// A room of `vertices` points in segments of 200; 30 annotated objects of ScanNet raw categories.
+void WriteMeshFiles(const fs::path& dir, int vertices, BenchScan& scan) {
+  Random rng(20240613);
+  const int seg_size = 200, segments = (vertices + seg_size - 1) / seg_size;
+  std::vector<float> xyz(3 * static_cast<size_t>(vertices));
+  std::vector<uint8_t> rgb(3 * static_cast<size_t>(vertices));
+  std::vector<std::array<float, 3>> seg_centre(segments);
+  for (auto& c : seg_centre) c = {float(rng.Uniform(0, 8)), float(rng.Uniform(0, 6)), float(rng.Uniform(0, 2.5))};
+  nlohmann::json seg_indices = nlohmann::json::array();
+  for (int i = 0; i < vertices; ++i) {
+    const int s = i / seg_size;
+    for (int k = 0; k < 3; ++k) xyz[3 * i + k] = seg_centre[s][k] + float(rng.Uniform(-0.2, 0.2));
+    for (int k = 0; k < 3; ++k) rgb[3 * i + k] = static_cast<uint8_t>(rng.Below(256));
+    seg_indices.push_back(s);
+  }
+  std::vector<std::array<int, 3>> faces;
+  for (int i = 0; i + 2 < vertices; i += 3) faces.push_back({i, i + 1, i + 2});
+  const fs::path ply = ScannetPlyPath(dir, kScene), segs = ScannetSegsPath(dir, kScene);
+  const fs::path agg = ScannetAggregationPath(dir, kScene), meta = ScannetMetaPath(dir, kScene);
+  WriteScannetPly(ply, xyz, rgb, faces);
+  WriteFileAtomic(segs, nlohmann::json{{"sceneId", kScene}, {"segIndices", seg_indices}}.dump());
+  const char* labels[] = {"chair", "table", "door", "cabinet", "bed", "sofa", "window", "bookshelf", "picture",
+                          "desk", "curtain", "sink", "toilet", "wall", "floor", "lamp"};
+  nlohmann::json groups = nlohmann::json::array();
+  const int objects = 30, per_object = std::max(1, segments / (2 * objects));
+  for (int o = 0; o < objects; ++o) {
+    nlohmann::json segs_of = nlohmann::json::array();
+    for (int k = 0; k < per_object; ++k) segs_of.push_back((o * per_object + k) % segments);
+    groups.push_back({{"id", o}, {"objectId", o}, {"segments", segs_of}, {"label", labels[o % 16]}});
+  }
+  WriteFileAtomic(agg, nlohmann::json{{"sceneId", std::string("scannet.") + kScene}, {"segGroups", groups}}.dump());
+  WriteFileAtomic(meta, "axisAlignment = 0.945519 0.325568 0 -5.38439 -0.325568 0.945519 0 -2.87178 0 0 1 -0.06435 0 0 0 1\n"
+                        "colorHeight = 968\ncolorWidth = 1296\ndepthHeight = 480\ndepthWidth = 640\n");
+  scan.export_inputs = {ply, segs, agg, meta};
+}
+
+// `distinct` JPEGs of 1296x968 (smooth shading, blocks, sensor-like noise) and 640x480 depths,
+// encoded once and reused for every frame; poses on a circle, every 100th (from 50) invalid.
+void WriteSens(const fs::path& dir, int frames, int distinct, BenchScan& scan) {
+  SensHeader& h = scan.header;
+  h.sensor_name = "StructureSensor";
+  h.intrinsic_color = {1169.621094f, 0, 646.295044f, 0, 0, 1167.105103f, 489.927032f, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+  h.intrinsic_depth = {577.590698f, 0, 318.905426f, 0, 0, 578.729797f, 242.683609f, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+  h.color_width = 1296;
+  h.color_height = 968;
+  h.depth_width = 640;
+  h.depth_height = 480;
+  Random rng(99);
+  for (int v = 0; v < distinct; ++v) {
+    Image8 img(1296, 968, 3);
+    for (int y = 0; y < 968; ++y)
+      for (int x = 0; x < 1296; ++x)
+        for (int c = 0; c < 3; ++c) {
+          const double shade = 120 + 80 * std::sin(0.004 * (x + 37 * v) + c) * std::cos(0.006 * y - v);
+          const int block = ((x / 90 + y / 70 + v) % 5) * 12;
+          img.at(x, y, c) = static_cast<uint8_t>(std::clamp(shade + block + rng.Uniform(-6, 6), 0.0, 255.0));
+        }
+    const fs::path tmp = dir / ("colour" + std::to_string(v) + ".jpg");
+    WriteJpeg(tmp, img, 90);
+    scan.jpegs.push_back(ReadFileBytes(tmp));
+    fs::remove(tmp);
+    Image16 d(640, 480, 1);
+    for (int y = 0; y < 480; ++y)
+      for (int x = 0; x < 640; ++x) {
+        const double z = 1500 + 2 * x + 1.5 * y + 200 * std::sin(0.02 * x + v) + rng.Uniform(-3, 3);
+        d.at(x, y) = (x + y * 3 + v * 7) % 97 == 0 ? 0 : static_cast<uint16_t>(z);
+      }
+    scan.depths.push_back(EncodeSensDepth(d));
+  }
+  const fs::path path = dir / (std::string(kScene) + ".sens");
+  SensWriter w(path, h);
+  uint64_t offset = 4 + 8 + h.sensor_name.size() + 4 * 64 + 2 * 4 + 4 * 4 + 4 + 8;
+  for (int i = 0; i < frames; ++i) {
+    SensFrame f;
+    const double a = 2 * M_PI * i / frames;
+    f.camera_to_world = {float(std::cos(a)), 0, float(std::sin(a)), float(4 + 2 * std::cos(a)),
+                         float(std::sin(a)), 0, float(-std::cos(a)), float(3 + 2 * std::sin(a)),
+                         0, -1, 0, 1.5f, 0, 0, 0, 1};
+    if (i % 100 == 50) {
+      f.camera_to_world[0] = -std::numeric_limits<float>::infinity();
+      ++scan.invalid;
+    }
+    f.timestamp_color = f.timestamp_depth = 33333ull * i;
+    f.color_bytes = scan.jpegs[i % distinct];
+    f.depth_bytes = scan.depths[i % distinct];
+    w.AddEncodedFrame(f);
+    scan.frames.push_back({offset, f.color_bytes.size(), f.depth_bytes.size()});
+    offset += 16 * 4 + 4 * 8 + f.color_bytes.size() + f.depth_bytes.size();
+  }
+  w.Close();
+  h.num_frames = static_cast<uint64_t>(frames);
+}
+
+// Runs `gtforge args...` in this process with stdout (the summary line) silenced.
+void RunSilently(std::vector<std::string> args) {
+  args.insert(args.begin(), "gtforge");
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  std::fflush(stdout);
+  const int saved = ::dup(STDOUT_FILENO), null = ::open("/dev/null", O_WRONLY);
+  ::dup2(null, STDOUT_FILENO);
+  ::close(null);
+  const int rc = RunCli(static_cast<int>(argv.size()), argv.data());
+  std::fflush(stdout);
+  ::dup2(saved, STDOUT_FILENO);
+  ::close(saved);
+  if (rc != 0) {
+    std::string cmd;
+    for (size_t i = 1; i < args.size(); ++i) cmd += " " + args[i];
+    throw std::runtime_error("bench scannet: `gtforge" + cmd + "` exited with " + std::to_string(rc));
+  }
+}
+
+// Median seconds of `repeats` runs of fn writing into `out`, which is removed before each run
+// (untimed), after one untimed warm-up run.
+double MedianFreshSeconds(int repeats, const fs::path& out, const std::function<void()>& fn) {
+  std::vector<double> t;
+  for (int r = 0; r <= repeats; ++r) {
+    fs::remove_all(out);
+    const double s = SecondsOf(fn);
+    if (r > 0) t.push_back(s);
+  }
+  return Median(t);
+}
+
+double MedianCommandSeconds(int repeats, const fs::path& out, const std::vector<std::string>& args) {
+  return MedianFreshSeconds(repeats, out, [&] { RunSilently(args); });
+}
+
+// Reads byte ranges of a file in order with pread, as one sequential pass would; returns the count.
+uint64_t ReadRanges(const fs::path& path, const std::vector<std::pair<uint64_t, uint64_t>>& ranges) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw std::runtime_error(path.string() + ": cannot open");
+  std::vector<char> buf(1 << 20);
+  uint64_t total = 0;
+  for (const auto& [offset, bytes] : ranges)
+    for (uint64_t done = 0; done < bytes;) {
+      const size_t want = static_cast<size_t>(std::min<uint64_t>(buf.size(), bytes - done));
+      const ssize_t n = ::pread(fd, buf.data(), want, static_cast<off_t>(offset + done));
+      if (n <= 0) {
+        ::close(fd);
+        throw std::runtime_error(path.string() + ": read failed");
+      }
+      done += static_cast<uint64_t>(n);
+      total += static_cast<uint64_t>(n);
+    }
+  ::close(fd);
+  return total;
+}
+
+// The copy floor: each chosen frame's bytes read as in ReadRanges, its colour bytes written to
+// dir/{i:05d}.jpg with plain open/write/close (no temporary name, no rename).
+void CopyColourFloor(const fs::path& sens, const std::vector<FrameSpan>& frames, const std::vector<int>& chosen,
+                     bool depth, const fs::path& dir) {
+  fs::create_directories(dir);
+  const int fd = ::open(sens.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw std::runtime_error(sens.string() + ": cannot open");
+  std::string buf;
+  for (size_t i = 0; i < chosen.size(); ++i) {
+    const FrameSpan& f = frames[chosen[i]];
+    buf.resize(96 + f.color + (depth ? f.depth : 0));
+    if (::pread(fd, buf.data(), buf.size(), static_cast<off_t>(f.offset)) != static_cast<ssize_t>(buf.size())) {
+      ::close(fd);
+      throw std::runtime_error(sens.string() + ": read failed");
+    }
+    char name[32];
+    std::snprintf(name, sizeof(name), "%05zu.jpg", i);
+    const int out = ::open((dir / name).c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    const bool ok = out >= 0 && ::write(out, buf.data() + 96, f.color) == static_cast<ssize_t>(f.color);
+    if (out >= 0) ::close(out);
+    if (!ok) {
+      ::close(fd);
+      throw std::runtime_error((dir / name).string() + ": write failed");
+    }
+  }
+  ::close(fd);
+}
+
+std::vector<int> ExportedFrames(const fs::path& scene_dir) {
+  std::ifstream in(scene_dir / "index.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  std::vector<int> v;
+  for (const auto& im : j["images"]) v.push_back(im["sens_frame"].get<int>());
+  return v;
+}
+
+int BenchScannet(int vertices, int frames, int images, int threads, int repeats) {
+  const fs::path tmp = fs::temp_directory_path() / ("gtforge_bench_scannet_" + std::to_string(::getpid()));
+  struct Cleanup {
+    fs::path p;
+    ~Cleanup() {
+      std::error_code ec;
+      fs::remove_all(p, ec);
+    }
+  } cleanup{tmp};
+  BenchScan scan;
+  scan.folder = tmp / "scans" / kScene;
+  const double setup = SecondsOf([&] {
+    WriteMeshFiles(scan.folder, vertices, scan);
+    WriteSens(scan.folder, frames, 8, scan);
+  });
+  const fs::path sens = scan.folder / (std::string(kScene) + ".sens");
+  uint64_t mesh_bytes = 0;
+  for (const fs::path& p : scan.export_inputs) mesh_bytes += fs::file_size(p);
+  double jpeg_kb = 0, depth_kb = 0;
+  for (const std::string& j : scan.jpegs) jpeg_kb += j.size() / 1e3 / scan.jpegs.size();
+  for (const std::string& d : scan.depths) depth_kb += d.size() / 1e3 / scan.depths.size();
+  std::printf("synthetic scan %s (set up in %.1f s): %d vertices, %.1f MB of mesh/segs/aggregation/meta;\n"
+              "  .sens %d frames (%zu invalid poses), 1296x968 JPEG ~%.0f KB, 640x480 zlib depth ~%.0f KB, %.0f MB\n"
+              "%d thread(s), median of %d; floors measured in this run, 1 thread: read = the same bytes read in file order,\n"
+              "  copy = read + the JPEG bytes written to files with plain write(2); ratio = gtforge / floor (+ decode)\n",
+              kScene, setup, vertices, mesh_bytes / 1e6, frames, scan.invalid, jpeg_kb, depth_kb,
+              fs::file_size(sens) / 1e6, threads, repeats);
+  const std::string j = std::to_string(threads);
+  const fs::path out = tmp / "out";
+
+  // The floor for export: the scan's four files read sequentially.
+  const double mesh_floor = MedianSeconds(repeats, [&] {
+    for (const fs::path& p : scan.export_inputs) ReadRanges(p, {{0, fs::file_size(p)}});
+  });
+  for (const char* layout : {"votenet", "mmdet3d"}) {
+    const double s = MedianCommandSeconds(
+        repeats, out, {"scannet", "export", scan.folder.string(), "-o", out.string(), "--layout", layout, "-q", "-j", j});
+    std::printf("scannet export --layout %-7s %8.3f s/scan | floor: read the 4 input files %8.4f s | ratio %6.1f\n",
+                layout, s, mesh_floor, s / mesh_floor);
+  }
+
+  bool identical = true;
+  const size_t valid = static_cast<size_t>(frames) - scan.invalid;
+  for (const int n : {images, 0}) {
+    for (const bool depth : {false, true}) {
+      std::vector<std::string> args = {"scannet", "images", scan.folder.string(), "-o", out.string(),
+                                       "--frames", std::to_string(n), "-q", "-j", j};
+      if (depth) args.push_back("--depth");
+      const double s = MedianCommandSeconds(repeats, out, args);
+      // The same frames' bytes, read in .sens order (header, fixed fields, colour[, depth]).
+      const std::vector<int> chosen = ExportedFrames(out / kScene);
+      identical &= chosen.size() == (n == 0 ? valid : std::min<size_t>(n, valid));
+      identical &= ReadFileBytes(out / kScene / "00000.jpg") == scan.jpegs[chosen.at(0) % scan.jpegs.size()];
+      std::vector<std::pair<uint64_t, uint64_t>> ranges = {{0, scan.frames[0].offset}};
+      for (int f : chosen) {
+        const FrameSpan& fs_ = scan.frames[f];
+        ranges.push_back({fs_.offset, 96 + fs_.color + (depth ? fs_.depth : 0)});
+      }
+      const double read_floor = MedianSeconds(repeats, [&] { ReadRanges(sens, ranges); });
+      const double copy_floor = MedianFreshSeconds(
+          repeats, tmp / "copy", [&] { CopyColourFloor(sens, scan.frames, chosen, depth, tmp / "copy"); });
+      fs::remove_all(tmp / "copy");
+      double decode = 0;
+      if (depth)
+        decode = MedianSeconds(repeats, [&] {
+          ParallelFor(static_cast<int>(chosen.size()), threads, [&](int i) {
+            DecodeSensDepth(scan.header, scan.depths[chosen[i] % scan.depths.size()], "bench");
+          });
+        });
+      char what[64], floor_text[128];
+      std::snprintf(what, sizeof(what), "scannet images --frames %d%s", n, depth ? " --depth" : "");
+      if (depth)
+        std::snprintf(floor_text, sizeof(floor_text), "read %.4f s, copy %.4f s, + zlib decode alone %.4f s",
+                      read_floor, copy_floor, decode);
+      else
+        std::snprintf(floor_text, sizeof(floor_text), "read %.4f s, copy %.4f s", read_floor, copy_floor);
+      std::printf("%-37s %7.3f s/scan (%4zu images, %5.2f ms each) | floor: %s | ratio %.1f to read, %.1f to copy\n",
+                  what, s, chosen.size(), s / chosen.size() * 1e3, floor_text, s / (read_floor + decode),
+                  s / (copy_floor + decode));
+    }
+  }
+  std::printf("exported image counts and JPEG bytes as stored: %s\n", identical ? "yes" : "NO");
+  return identical ? 0 : 1;
+}
+
+}  // namespace
+
+void AddScannetBench(CLI::App& app, int& exit_code) {
+  const auto found = app.get_subcommands([](CLI::App* s) { return s->get_name() == "bench"; });
+  if (found.empty()) throw std::logic_error("AddScannetBench: call AddBenchCommand first");
+  auto* cmd = found.front()->add_subcommand(
+      "scannet", "scannet export and scannet images on a ScanNet-sized synthetic scan vs the I/O floor");
+  cmd->footer("Builds the scan in a temporary folder (removed afterwards; the .sens alone is ~0.5 GB at the defaults).\n"
+              "Example:\n  gtforge bench scannet --repeats 3");
+  struct Args {
+    int vertices = 150000, frames = 1000, images = 300, threads = DefaultThreadCount(), repeats = 3;
+  };
+  auto a = std::make_shared<Args>();
+  cmd->add_option("--vertices", a->vertices, "mesh vertices (default 150000)")->check(CLI::Range(1000, 100000000));
+  cmd->add_option("--frames", a->frames, ".sens frames (default 1000)")->check(CLI::Range(2, 1000000));
+  cmd->add_option("--images", a->images, "frames of the seeded posed-image subset (default 300)")->check(CLI::PositiveNumber);
+  cmd->add_option("-j,--threads", a->threads, "threads for every command")->check(CLI::PositiveNumber);
+  cmd->add_option("--repeats", a->repeats, "timed repetitions (the median is reported)")->check(CLI::PositiveNumber);
+  cmd->callback([a, &exit_code] { exit_code = BenchScannet(a->vertices, a->frames, a->images, a->threads, a->repeats); });
+}
+
+}  // namespace gtforge
