@@ -255,7 +255,7 @@ std::vector<int> ExportedFrames(const fs::path& scene_dir) {
   return v;
 }
 
-int BenchScannet(int vertices, int frames, int images, int threads, int repeats) {
+int BenchScannet(int vertices, int frames, int images, int threads, int repeats, const std::string& keep_scan) {
   const fs::path tmp = fs::temp_directory_path() / ("gtforge_bench_scannet_" + std::to_string(::getpid()));
   struct Cleanup {
     fs::path p;
@@ -265,7 +265,8 @@ int BenchScannet(int vertices, int frames, int images, int threads, int repeats)
     }
   } cleanup{tmp};
   BenchScan scan;
-  scan.folder = tmp / "scans" / kScene;
+  scan.folder = (keep_scan.empty() ? tmp / "scans" : fs::path(keep_scan)) / kScene;
+  if (fs::exists(scan.folder)) throw std::runtime_error(scan.folder.string() + " exists; --keep-scan needs a new folder");
   const double setup = SecondsOf([&] {
     WriteMeshFiles(scan.folder, vertices, scan);
     WriteSens(scan.folder, frames, 8, scan);
@@ -347,10 +348,14 @@ void AddScannetBench(CLI::App& app, int& exit_code) {
   if (found.empty()) throw std::logic_error("AddScannetBench: call AddBenchCommand first");
   auto* cmd = found.front()->add_subcommand(
       "scannet", "scannet export and scannet images on a ScanNet-sized synthetic scan vs the I/O floor");
-  cmd->footer("Builds the scan in a temporary folder (removed afterwards; the .sens alone is ~0.5 GB at the defaults).\n"
-              "Example:\n  gtforge bench scannet --repeats 3");
+  cmd->footer(
+      "Builds the scan in a temporary folder (removed afterwards; the .sens alone is ~0.5 GB at the defaults)\n"
+      "or, with --keep-scan DIR, in DIR/scene0000_00 (a ScanNet scan folder every `gtforge scannet` command reads).\n"
+      "Commands run in this process exactly as on the command line, each into a fresh output folder.\n"
+      "Example:\n  gtforge bench scannet --repeats 3\n  gtforge bench scannet --frames 100 --repeats 1 --keep-scan out/bench_scans");
   struct Args {
     int vertices = 150000, frames = 1000, images = 300, threads = DefaultThreadCount(), repeats = 3;
+    std::string keep_scan;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("--vertices", a->vertices, "mesh vertices (default 150000)")->check(CLI::Range(1000, 100000000));
@@ -358,7 +363,11 @@ void AddScannetBench(CLI::App& app, int& exit_code) {
   cmd->add_option("--images", a->images, "frames of the seeded posed-image subset (default 300)")->check(CLI::PositiveNumber);
   cmd->add_option("-j,--threads", a->threads, "threads for every command")->check(CLI::PositiveNumber);
   cmd->add_option("--repeats", a->repeats, "timed repetitions (the median is reported)")->check(CLI::PositiveNumber);
-  cmd->callback([a, &exit_code] { exit_code = BenchScannet(a->vertices, a->frames, a->images, a->threads, a->repeats); });
+  cmd->add_option("--keep-scan", a->keep_scan,
+                  "write the synthetic scan to DIR/scene0000_00 and keep it (default: a temporary folder)");
+  cmd->callback([a, &exit_code] {
+    exit_code = BenchScannet(a->vertices, a->frames, a->images, a->threads, a->repeats, a->keep_scan);
+  });
 }
 
 }  // namespace gtforge
