@@ -1,5 +1,6 @@
 #include "formats/ply_reader.h"
 
+#include <algorithm>
 #include <cstring>
 #include <sstream>
 #include <stdexcept>
@@ -12,8 +13,34 @@ namespace {
 
 enum class PlyFormat { kAscii, kBinaryLe, kBinaryBe };
 
+enum class PlyType { kNone, kI8, kU8, kI16, kU16, kI32, kU32, kF32, kF64 };
+
+PlyType ParseType(const std::string& t) {
+  if (t == "char" || t == "int8") return PlyType::kI8;
+  if (t == "uchar" || t == "uint8") return PlyType::kU8;
+  if (t == "short" || t == "int16") return PlyType::kI16;
+  if (t == "ushort" || t == "uint16") return PlyType::kU16;
+  if (t == "int" || t == "int32") return PlyType::kI32;
+  if (t == "uint" || t == "uint32") return PlyType::kU32;
+  if (t == "float" || t == "float32") return PlyType::kF32;
+  if (t == "double" || t == "float64") return PlyType::kF64;
+  return PlyType::kNone;
+}
+
+int TypeSize(PlyType t) {
+  switch (t) {
+    case PlyType::kI8: case PlyType::kU8: return 1;
+    case PlyType::kI16: case PlyType::kU16: return 2;
+    case PlyType::kI32: case PlyType::kU32: case PlyType::kF32: return 4;
+    case PlyType::kF64: return 8;
+    default: return 0;
+  }
+}
+
 struct PropertyDecl {
-  std::string name, type, count_type;  // count_type non-empty for lists
+  std::string name;
+  PlyType type = PlyType::kNone, count_type = PlyType::kNone;  // count_type set for lists
+  bool is_list() const { return count_type != PlyType::kNone; }
 };
 struct ElementDecl {
   std::string name;
@@ -21,30 +48,29 @@ struct ElementDecl {
   std::vector<PropertyDecl> props;
 };
 
-int TypeSize(const std::string& t) {
-  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
-  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
-  if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" || t == "float32") return 4;
-  if (t == "double" || t == "float64") return 8;
-  return 0;
+template <typename T>
+double Load(const char* b) {
+  T v;
+  std::memcpy(&v, b, sizeof(T));
+  return static_cast<double>(v);
 }
 
-// Reads one binary value of PLY type `t` at `p` (native little endian unless `swap`).
-double ReadBinary(const char* p, const std::string& t, bool swap) {
+// Reads one binary value of type `t` at `p` (native little endian unless `swap`).
+double ReadBinary(const char* p, PlyType t, bool swap) {
   char b[8];
   const int n = TypeSize(t);
   std::memcpy(b, p, n);
   if (swap) std::reverse(b, b + n);
-  if (t == "char" || t == "int8") return static_cast<int8_t>(b[0]);
-  if (t == "uchar" || t == "uint8") return static_cast<uint8_t>(b[0]);
-  if (t == "short" || t == "int16") { int16_t v; std::memcpy(&v, b, 2); return v; }
-  if (t == "ushort" || t == "uint16") { uint16_t v; std::memcpy(&v, b, 2); return v; }
-  if (t == "int" || t == "int32") { int32_t v; std::memcpy(&v, b, 4); return v; }
-  if (t == "uint" || t == "uint32") { uint32_t v; std::memcpy(&v, b, 4); return v; }
-  if (t == "float" || t == "float32") { float v; std::memcpy(&v, b, 4); return v; }
-  double v;
-  std::memcpy(&v, b, 8);
-  return v;
+  switch (t) {
+    case PlyType::kI8: return Load<int8_t>(b);
+    case PlyType::kU8: return Load<uint8_t>(b);
+    case PlyType::kI16: return Load<int16_t>(b);
+    case PlyType::kU16: return Load<uint16_t>(b);
+    case PlyType::kI32: return Load<int32_t>(b);
+    case PlyType::kU32: return Load<uint32_t>(b);
+    case PlyType::kF32: return Load<float>(b);
+    default: return Load<double>(b);
+  }
 }
 
 }  // namespace
@@ -100,10 +126,13 @@ PlyData ReadPlyData(const std::filesystem::path& path) {
     } else if (word == "property") {
       if (decls.empty()) throw std::runtime_error(where + "property before any element");
       PropertyDecl p;
-      ls >> p.type;
-      if (p.type == "list") ls >> p.count_type >> p.type;
+      std::string type, count_type;
+      ls >> type;
+      if (type == "list") ls >> count_type >> type;
       ls >> p.name;
-      if (p.name.empty() || TypeSize(p.type) == 0 || (!p.count_type.empty() && TypeSize(p.count_type) == 0))
+      p.type = ParseType(type);
+      if (!count_type.empty()) p.count_type = ParseType(count_type);
+      if (p.name.empty() || p.type == PlyType::kNone || (!count_type.empty() && p.count_type == PlyType::kNone))
         throw std::runtime_error(where + "bad property declaration '" + line + "'");
       decls.back().props.push_back(p);
     } else if (!word.empty() && word != "ply") {
@@ -119,40 +148,55 @@ PlyData ReadPlyData(const std::filesystem::path& path) {
     PlyData::Element e;
     e.name = d.name;
     e.count = d.count;
+    // Each property's destination, resolved once: a column of scalars, or a list's values and offsets.
+    struct Target {
+      const PropertyDecl* decl;
+      std::vector<double>* scalars = nullptr;
+      std::vector<long long>* values = nullptr;
+      std::vector<size_t>* offsets = nullptr;
+    };
+    std::vector<Target> targets;
     for (const auto& p : d.props) {
-      if (p.count_type.empty()) e.scalars[p.name].reserve(d.count);
-      else e.list_offsets[p.name].push_back(0);
+      Target t{&p};
+      if (!p.is_list()) {
+        t.scalars = &e.scalars[p.name];
+        t.scalars->reserve(d.count);
+      } else {
+        t.values = &e.lists[p.name];
+        t.offsets = &e.list_offsets[p.name];
+        t.offsets->push_back(0);
+      }
+      targets.push_back(t);
     }
     for (size_t row = 0; row < d.count; ++row) {
-      for (const auto& p : d.props) {
-        auto next = [&](const std::string& type) -> double {
-          if (format == PlyFormat::kAscii) {
-            std::string tok;
-            if (!(ascii >> tok))
-              throw std::runtime_error(who + ": truncated: element '" + d.name + "' row " + std::to_string(row) + " of " + std::to_string(d.count));
-            try {
-              return std::stod(tok);
-            } catch (const std::exception&) {
-              if (tok == "nan" || tok == "NaN" || tok == "-nan") return NAN;
-              if (tok == "inf" || tok == "-inf") return tok[0] == '-' ? -INFINITY : INFINITY;
-              throw std::runtime_error(who + ": element '" + d.name + "' row " + std::to_string(row) + ": '" + tok + "' is not a number");
-            }
-          }
-          const int n = TypeSize(type);
-          if (pos + n > bytes.size())
+      auto next = [&](PlyType type) -> double {
+        if (format == PlyFormat::kAscii) {
+          std::string tok;
+          if (!(ascii >> tok))
             throw std::runtime_error(who + ": truncated: element '" + d.name + "' row " + std::to_string(row) + " of " + std::to_string(d.count));
-          const double v = ReadBinary(bytes.data() + pos, type, swap);
-          pos += n;
-          return v;
-        };
-        if (p.count_type.empty()) {
-          e.scalars[p.name].push_back(next(p.type));
+          try {
+            return std::stod(tok);
+          } catch (const std::exception&) {
+            if (tok == "nan" || tok == "NaN" || tok == "-nan") return NAN;
+            if (tok == "inf" || tok == "-inf") return tok[0] == '-' ? -INFINITY : INFINITY;
+            throw std::runtime_error(who + ": element '" + d.name + "' row " + std::to_string(row) + ": '" + tok + "' is not a number");
+          }
+        }
+        const int n = TypeSize(type);
+        if (pos + n > bytes.size())
+          throw std::runtime_error(who + ": truncated: element '" + d.name + "' row " + std::to_string(row) + " of " + std::to_string(d.count));
+        const double v = ReadBinary(bytes.data() + pos, type, swap);
+        pos += n;
+        return v;
+      };
+      for (const Target& t : targets) {
+        if (t.scalars) {
+          t.scalars->push_back(next(t.decl->type));
         } else {
-          const double n = next(p.count_type);
+          const double n = next(t.decl->count_type);
           if (!(n >= 0 && n < 1e6)) throw std::runtime_error(who + ": element '" + d.name + "' row " + std::to_string(row) + ": bad list length");
-          auto& values = e.lists[p.name];
-          for (int k = 0; k < static_cast<int>(n); ++k) values.push_back(static_cast<long long>(next(p.type)));
-          e.list_offsets[p.name].push_back(values.size());
+          for (int k = 0; k < static_cast<int>(n); ++k) t.values->push_back(static_cast<long long>(next(t.decl->type)));
+          t.offsets->push_back(t.values->size());
         }
       }
     }
