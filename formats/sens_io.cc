@@ -210,6 +210,18 @@ SensWriter::SensWriter(const fs::path& path, const SensHeader& header) : path_(p
   temp_ = TempPathBeside(path);
   out_.open(temp_, std::ios::binary | std::ios::trunc);
   if (!out_) throw std::runtime_error(path.string() + ": cannot create " + temp_.string());
+  try {
+    WriteHeader();
+  } catch (...) {  // the destructor does not run for a constructor that throws
+    out_.close();
+    std::error_code ec;
+    fs::remove(temp_, ec);
+    throw;
+  }
+}
+
+void SensWriter::WriteHeader() {
+  const SensHeader& header = header_;
   const uint32_t version = kSensVersion;
   const uint64_t name_bytes = header.sensor_name.size();
   Write(&version, 4);

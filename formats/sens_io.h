@@ -127,6 +127,7 @@ class SensWriter {
 
  private:
   void Write(const void* data, size_t bytes);
+  void WriteHeader();
 
   std::filesystem::path path_, temp_;
   std::ofstream out_;
