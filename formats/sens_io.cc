@@ -1,12 +1,12 @@
 #include "formats/sens_io.h"
 
-#include <unistd.h>
 #include <zlib.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+
+#include "formats/atomic_file.h"
 
 namespace gtforge {
 
@@ -206,12 +206,22 @@ std::string EncodeSensDepth(const Image16& depth, int level) {
 
 SensWriter::SensWriter(const fs::path& path, const SensHeader& header) : path_(path), header_(header) {
   CheckHeader(path, header);
-  static std::atomic<unsigned> counter{0};
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
-  temp_ = path.parent_path() /
-          ("." + path.filename().string() + ".tmp" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+  temp_ = TempPathBeside(path);
   out_.open(temp_, std::ios::binary | std::ios::trunc);
   if (!out_) throw std::runtime_error(path.string() + ": cannot create " + temp_.string());
+  try {
+    WriteHeader();
+  } catch (...) {  // the destructor does not run for a constructor that throws
+    out_.close();
+    std::error_code ec;
+    fs::remove(temp_, ec);
+    throw;
+  }
+}
+
+void SensWriter::WriteHeader() {
+  const SensHeader& header = header_;
   const uint32_t version = kSensVersion;
   const uint64_t name_bytes = header.sensor_name.size();
   Write(&version, 4);

@@ -20,5 +20,9 @@ void AddKeypointsCommand(CLI::App& app, int& exit_code);  // after AddBenchComma
 void AddExportCommand(CLI::App& app, int& exit_code);
 void AddScannetCommand(CLI::App& app, int& exit_code);
 void AddBoxesCommand(CLI::App& app, int& exit_code);  // after AddBenchCommand: adds bench boxes
+// `scannet images` under the `scannet` command (AddScannetCommand calls it).
+void AddScannetImagesCommand(CLI::App& scannet, int& exit_code);
+// `bench scannet` (after AddBenchCommand).
+void AddScannetBench(CLI::App& app, int& exit_code);
 
 }  // namespace gtforge
