@@ -60,8 +60,8 @@ CaptureCamera CameraFromJson(const JsonRef& j, double* depth_scale) {
   CaptureCamera c;
   if (j.Find("K")) {
     j.ExpectKeys({"K", "width", "height", "dist"});
-    c.pinhole = PinholeCamera::FromK(ReadMat3(j["K"]), j["width"].Int(), j["height"].Int());
     const Eigen::Matrix3d k = ReadMat3(j["K"]);
+    c.pinhole = PinholeCamera::FromK(k, j["width"].Int(), j["height"].Int());
     if (k(0, 1) != 0 || k(1, 0) != 0 || k(2, 0) != 0 || k(2, 1) != 0 || k(2, 2) != 1)
       j["K"].Fail("expected [fx, 0, cx, 0, fy, cy, 0, 0, 1] (no skew)");
     if (auto d = j.Find("dist")) {

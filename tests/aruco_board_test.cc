@@ -69,8 +69,8 @@ TEST(ArucoBoard, DrawnBoardPutsEveryCornerWhereTheBoardFrameSays) {
     for (int c = 0; c < 4; ++c) {
       // Board point p sits at pixel-edge coordinate margin + p * ppm, i.e. pixel-centre
       // coordinate margin + p * ppm - 0.5 (OpenCV's corners use pixel centres).
-      EXPECT_NEAR(corners[k][c].x, margin + expected[c].x() * ppm - 0.5, 1.0) << "id " << ids[k] << " corner " << c;
-      EXPECT_NEAR(corners[k][c].y, margin + expected[c].y() * ppm - 0.5, 1.0) << "id " << ids[k] << " corner " << c;
+      EXPECT_NEAR(corners[k][c].x, margin + expected[c].x() * ppm - 0.5, 0.3) << "id " << ids[k] << " corner " << c;
+      EXPECT_NEAR(corners[k][c].y, margin + expected[c].y() * ppm - 0.5, 0.3) << "id " << ids[k] << " corner " << c;
     }
   }
 }

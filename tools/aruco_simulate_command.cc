@@ -15,6 +15,7 @@
 #include "tools/aruco_commands.h"
 #include "tools/board_objects.h"
 #include "tools/cli.h"
+#include "tools/dataset_generator.h"
 #include "tools/progress.h"
 #include "tools/staged_folder.h"
 
@@ -94,12 +95,7 @@ void AddArucoSimulateCommand(CLI::App& aruco, int& exit_code) {
       const BoardCaptureFrame f = simulator.Render(i);
       const std::string name = PadId(i, 6) + ".png";
       WritePng(out.path() / "rgb" / name, f.rgb, 1);
-      Image16 depth(f.depth.width, f.depth.height, 1, 0);
-      for (size_t p = 0; p < depth.data.size(); ++p) {
-        const double mm = std::round(f.depth.data[p] * 1000.0);
-        depth.data[p] = mm > 0 && mm <= 65535 ? static_cast<uint16_t>(mm) : 0;
-      }
-      WritePng16(out.path() / "depth" / name, depth, 1);
+      WritePng16(out.path() / "depth" / name, QuantizeDepth(f.depth, 1.0), 1);
       FrameTrack t;
       t.image = name;
       t.verdict = TrackVerdict::kAccepted;
