@@ -7,6 +7,7 @@
 #include <ImfIO.h>
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cstring>
@@ -35,6 +36,58 @@ void CheckShape(const fs::path& path, int width, int height, int channels, size_
     Fail(path, "image buffer holds " + std::to_string(size) + " values, expected " +
                    std::to_string(static_cast<size_t>(width) * height * channels));
   }
+}
+
+// A 16-bit greyscale PNG (colour type 0, bit depth 16, no interlace), written here rather than
+// through OpenCV: libpng's adaptive filter search costs more than the compression at low zlib
+// levels (640x480: ~2x faster at level 1). Every row uses filter type 2 (Up; the row above the
+// first counts as zeros), which suits depth maps; one IDAT chunk.
+std::string EncodePng16(const fs::path& path, const Image16& image, int level) {
+  if (level < 0 || level > 9) Fail(path, "PNG compression level " + std::to_string(level) + ", expected 0..9");
+  const size_t w = static_cast<size_t>(image.width), h = static_cast<size_t>(image.height), stride = 1 + 2 * w;
+  std::vector<uint8_t> rows(stride * h);
+  for (size_t y = 0; y < h; ++y) {
+    uint8_t* r = &rows[y * stride];
+    r[0] = 2;
+    const uint16_t* cur = &image.data[y * w];
+    const uint16_t* up = y > 0 ? cur - w : nullptr;
+    for (size_t x = 0; x < w; ++x) {
+      const uint16_t v = cur[x], u = up ? up[x] : 0;  // big-endian bytes, filtered bytewise
+      r[1 + 2 * x] = static_cast<uint8_t>((v >> 8) - (u >> 8));
+      r[2 + 2 * x] = static_cast<uint8_t>((v & 0xFF) - (u & 0xFF));
+    }
+  }
+  z_stream z{};
+  if (deflateInit(&z, level) != Z_OK) Fail(path, "zlib deflateInit failed");
+  std::string idat(deflateBound(&z, static_cast<uLong>(rows.size())), '\0');
+  z.next_in = rows.data();
+  z.avail_in = static_cast<uInt>(rows.size());
+  z.next_out = reinterpret_cast<Bytef*>(idat.data());
+  z.avail_out = static_cast<uInt>(idat.size());
+  const int rc = deflate(&z, Z_FINISH);
+  idat.resize(z.total_out);
+  deflateEnd(&z);
+  if (rc != Z_STREAM_END) Fail(path, "zlib deflate failed (" + std::to_string(rc) + ")");
+
+  std::string out = "\x89PNG\r\n\x1a\n";
+  auto be32 = [](std::string& s, uint32_t v) {
+    for (int shift = 24; shift >= 0; shift -= 8) s += static_cast<char>((v >> shift) & 0xFF);
+  };
+  auto chunk = [&](const char* type, const std::string& data) {
+    be32(out, static_cast<uint32_t>(data.size()));
+    const size_t start = out.size();
+    out += type;
+    out += data;
+    be32(out, static_cast<uint32_t>(crc32(0, reinterpret_cast<const Bytef*>(out.data() + start), out.size() - start)));
+  };
+  std::string ihdr;
+  be32(ihdr, static_cast<uint32_t>(w));
+  be32(ihdr, static_cast<uint32_t>(h));
+  ihdr += std::string("\x10\x00\x00\x00\x00", 5);  // bit depth 16, grey, deflate, filter method 0, no interlace
+  chunk("IHDR", ihdr);
+  chunk("IDAT", idat);
+  chunk("IEND", "");
+  return out;
 }
 
 // An OpenCV header over `image`'s data converted to BGR(A) order (copied when converted).
@@ -133,8 +186,7 @@ void WritePng(const fs::path& path, const Image8& image, int compression) {
 void WritePng16(const fs::path& path, const Image16& image, int compression) {
   CheckShape(path, image.width, image.height, image.channels, image.data.size());
   if (image.channels != 1) Fail(path, "16-bit PNG must have 1 channel, got " + std::to_string(image.channels));
-  const cv::Mat m(image.height, image.width, CV_16UC1, const_cast<uint16_t*>(image.data.data()));
-  Encode(path, ".png", m, {cv::IMWRITE_PNG_COMPRESSION, compression});
+  WriteFileAtomic(path, EncodePng16(path, image, compression));
 }
 
 void WriteJpeg(const fs::path& path, const Image8& image, int quality) {

@@ -11,7 +11,7 @@ namespace gtforge {
 
 // 8-bit PNG with 1 (grey), 3 (RGB) or 4 (RGBA) channels; zlib level 0..9 (deterministic output).
 void WritePng(const std::filesystem::path& path, const Image8& image, int compression = 3);
-// 16-bit single-channel PNG (BOP depth).
+// 16-bit single-channel PNG (BOP depth), encoded here (filter Up on every row, zlib level 0..9).
 void WritePng16(const std::filesystem::path& path, const Image16& image, int compression = 3);
 // 8-bit JPEG with 1 or 3 (RGB) channels; quality 0..100 (bop_toolkit uses 95).
 void WriteJpeg(const std::filesystem::path& path, const Image8& image, int quality = 95);

@@ -61,6 +61,27 @@ TEST(ImageIo, Png16RoundTripIsExact) {
   EXPECT_FALSE(HasTempFiles(dir.path()));
 }
 
+TEST(ImageIo, Png16DecodesExactlyWithLibpngAtEveryLevelAndSize) {
+  TempDir dir;
+  std::mt19937 rng(11);
+  for (const auto& [w, h] : std::vector<std::pair<int, int>>{{1, 1}, {37, 23}, {640, 3}, {5, 200}}) {
+    Image16 depth(w, h, 1);
+    for (size_t i = 0; i < depth.data.size(); ++i)  // smooth runs, noise, and both extremes
+      depth.data[i] = i % 7 == 0 ? 0 : i % 11 == 0 ? 65535 : static_cast<uint16_t>(1000 + i % 97 + rng() % 5);
+    for (int level : {0, 1, 6, 9}) {
+      const fs::path path = dir / ("d" + std::to_string(w) + "_" + std::to_string(level) + ".png");
+      WritePng16(path, depth, level);
+      const cv::Mat m = cv::imread(path.string(), cv::IMREAD_UNCHANGED);  // libpng checks the CRCs
+      ASSERT_EQ(m.type(), CV_16UC1) << path;
+      ASSERT_EQ(m.cols, w);
+      ASSERT_EQ(m.rows, h);
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) ASSERT_EQ(m.at<uint16_t>(y, x), depth.at(x, y)) << path << " " << x << "," << y;
+    }
+  }
+  EXPECT_NE(ErrorOf([&] { WritePng16(dir / "bad.png", Image16(2, 2, 1), 10); }).find("expected 0..9"), std::string::npos);
+}
+
 TEST(ImageIo, Png8RgbKeepsChannelOrder) {
   TempDir dir;
   std::mt19937 rng(6);
