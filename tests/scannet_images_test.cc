@@ -216,8 +216,11 @@ TEST(ScannetImages, EveryKthFrame) {
   EXPECT_EQ(idx["selection"], json({{"rule", "every"}, {"every", 5}}));
   EXPECT_EQ(ReadFileBytes(dir / "o/scene0007_00/00001.jpg"), scan.jpeg[10]);
   EXPECT_FALSE(fs::exists(dir / "o/scene0007_00/00000.png"));  // no --depth
-  r = RunGtforge("scannet images " + Q(scan.folder) + " -o " + Q(dir / "p") + " --every 5 --frames 3");
-  EXPECT_EQ(r.exit_code, 2) << r.output;
+  for (const char* both : {" --every 5 --frames 3", " --every 5 --seed 3"}) {
+    r = RunGtforge("scannet images " + Q(scan.folder) + " -o " + Q(dir / "p") + both);
+    EXPECT_EQ(r.exit_code, 2) << both << r.output;
+  }
+  EXPECT_FALSE(fs::exists(dir / "p"));
 }
 
 TEST(ScannetImages, SplitFileNoAxisAlignmentAndOverwrite) {

@@ -59,8 +59,7 @@ std::string FrameName(size_t i, const char* ext) {
 }
 
 // A 4x4 row-major matrix as np.savetxt(f, row[np.newaxis], fmt='%f') writes it row by row.
-template <typename T>
-std::string MatrixText(const T* m) {
+std::string MatrixText(const SensMatrix& m) {
   std::string out;
   char line[256];
   for (int r = 0; r < 4; ++r) {
@@ -81,7 +80,7 @@ ScenePlan PlanScene(const ScannetScanFolder& scan, const FrameRule& rule) {
   plan.sens = scan.folder / (scan.scene + ".sens");
   SensReader reader(plan.sens);
   plan.header = reader.header();
-  std::vector<ChosenFrame> valid;
+  std::vector<ChosenFrame> candidates;  // valid poses (on the --every grid)
   SensFrame f;
   while (reader.Next(f, SensPayload::kNone)) {
     if (!SensPoseIsValid(f.camera_to_world)) {
@@ -90,15 +89,15 @@ ScenePlan PlanScene(const ScannetScanFolder& scan, const FrameRule& rule) {
     }
     const uint64_t index = reader.next_frame() - 1;
     if (rule.every > 0 && index % rule.every != 0) continue;
-    valid.push_back({index, f.camera_to_world, f.timestamp_color, f.timestamp_depth});
+    candidates.push_back({index, f.camera_to_world, f.timestamp_color, f.timestamp_depth});
   }
-  if (rule.every == 0 && rule.frames > 0 && rule.frames < valid.size()) {
+  if (rule.every == 0 && rule.frames > 0 && rule.frames < candidates.size()) {
     Random rng = Random::For({rule.seed, NameKey(scan.scene)});
-    std::vector<uint32_t> pick = RandomSubset(valid.size(), rule.frames, rng);
+    std::vector<uint32_t> pick = RandomSubset(candidates.size(), rule.frames, rng);
     std::sort(pick.begin(), pick.end());
-    for (uint32_t i : pick) plan.chosen.push_back(valid[i]);
+    for (uint32_t i : pick) plan.chosen.push_back(candidates[i]);
   } else {
-    plan.chosen = std::move(valid);
+    plan.chosen = std::move(candidates);
   }
   const fs::path meta = ScannetMetaPath(scan.folder, scan.scene);
   if (!fs::exists(meta)) {
@@ -168,7 +167,7 @@ void WriteFrame(const ScenePlan& plan, const fs::path& dir, const PendingFrame& 
     throw std::runtime_error(plan.sens.string() + ": frame " + std::to_string(p.sens_index) +
                              ": colour bytes are not a JPEG (expected them to start with FF D8 FF)");
   WriteFileAtomic(dir / FrameName(p.out_index, ".jpg"), jpeg);
-  WriteFileAtomic(dir / FrameName(p.out_index, ".txt"), MatrixText(p.frame.camera_to_world.data()));
+  WriteFileAtomic(dir / FrameName(p.out_index, ".txt"), MatrixText(p.frame.camera_to_world));
   if (depth) {
     const Image16 d =
         DecodeSensDepth(plan.header, p.frame.depth_bytes, plan.sens.string() + ": frame " + std::to_string(p.sens_index));
@@ -180,7 +179,7 @@ void WriteFrame(const ScenePlan& plan, const fs::path& dir, const PendingFrame& 
 void ExportScene(const ScenePlan& plan, const FrameRule& rule, const fs::path& dir, bool depth, int threads,
                  const std::function<void(size_t)>& advance) {
   fs::create_directories(dir);
-  WriteFileAtomic(dir / "intrinsic.txt", MatrixText(plan.header.intrinsic_color.data()));
+  WriteFileAtomic(dir / "intrinsic.txt", MatrixText(plan.header.intrinsic_color));
   SensReader reader(plan.sens);
   const SensPayload payload = depth ? SensPayload::kColorAndDepth : SensPayload::kColor;
   const size_t batch_size = 8 * static_cast<size_t>(threads);
@@ -244,10 +243,11 @@ void AddScannetImagesCommand(CLI::App& scannet, int& exit_code) {
   AddScannetScanOptions(cmd, args->scans);
   cmd->add_option("-o,--output", args->output, "output folder (mmdet3d: data/scannet/posed_images)")->required();
   auto* frames = cmd->add_option("--frames", args->rule.frames, "frames per scene, a seeded subset (default 300; 0 = all)");
-  cmd->add_option("--seed", args->rule.seed, "seed of the --frames subset (default 0)");
+  auto* seed = cmd->add_option("--seed", args->rule.seed, "seed of the --frames subset (default 0)");
   cmd->add_option("--every", args->rule.every, "every K-th .sens frame instead of a subset")
       ->check(CLI::PositiveNumber)
-      ->excludes(frames);
+      ->excludes(frames)
+      ->excludes(seed);
   cmd->add_flag("--depth", args->depth, "also write {i:05d}.png depth (uint16, depth_shift units)");
   cmd->add_option("-j,--threads", args->threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
   cmd->add_flag("--overwrite", args->overwrite, "replace existing scene folders");
