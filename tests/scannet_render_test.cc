@@ -249,6 +249,14 @@ TEST(ScannetRender, CommittedSampleScanHasTheKnownBoxesAndIsReproducible) {
   }
   EXPECT_EQ(files, 5u);
   EXPECT_LT(bytes, 1000000u);
+  // The unchanged posed-image exporter reads it: every frame, with the scan's alignment.
+  r = RunGtforge("scannet images " + Q(sample) + " -o " + Q(dir / "posed") + " --frames 0 --depth -q");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const json index = json::parse(ReadFileBytes(dir / "posed" / "scene0001_00" / "index.json"));
+  EXPECT_EQ(index["images"].size(), 4u);
+  std::array<double, 16> a{};
+  ASSERT_TRUE(ReadScannetAxisAlignment(sample / "scene0001_00.txt", a));
+  EXPECT_EQ(index["axis_align_matrix"].get<std::vector<double>>(), std::vector<double>(a.begin(), a.end()));
 }
 
 }  // namespace
