@@ -164,6 +164,21 @@ TEST(OrientedBox, HoldsEveryPointAndIsNoLargerThanTheUprightAndAxisAlignedBoxes)
   const std::vector<Eigen::Vector3d> pts = Cuboid({0, 0, 1}, {1, 0.5, 2}, Yaw(0.3), 100, rng);
   const UprightBox up = MinAreaUprightBox(pts);
   EXPECT_NEAR(MinVolumeOrientedBox(pts, up).Volume(), 1.0, 1e-9);
+  // Degenerate clouds (a flat picture, a line, one repeated point): a box holding them all.
+  const Eigen::Matrix3d tilt = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  std::vector<std::vector<Eigen::Vector3d>> degenerate(3);
+  for (int i = 0; i < 40; ++i) {
+    degenerate[0].push_back(tilt * Eigen::Vector3d(rng.Uniform(-1, 1), rng.Uniform(-0.5, 0.5), 0));
+    degenerate[1].push_back(tilt * Eigen::Vector3d(rng.Uniform(-1, 1), 0, 0));
+    degenerate[2].push_back({0.5, -0.25, 2});
+  }
+  for (const auto& d : degenerate) {
+    const UprightBox u = MinAreaUprightBox(d);
+    const OrientedBox o = MinVolumeOrientedBox(d, u);
+    EXPECT_LE(o.Volume(), u.Volume() + 1e-12);
+    for (const auto& p : d) EXPECT_TRUE(Inside(o, p, 1e-9));
+  }
+  EXPECT_NEAR(MinVolumeOrientedBox(degenerate[0], MinAreaUprightBox(degenerate[0])).size[2], 0, 1e-6);
   // Fewer than 4 points: the upright box, refitted.
   const std::vector<Eigen::Vector3d> three = {{0, 0, 0}, {1, 0, 0}, {0, 2, 1}};
   const OrientedBox small = MinVolumeOrientedBox(three, MinAreaUprightBox(three));
