@@ -30,11 +30,11 @@ std::vector<std::string> InstanceBoxFileSuffixes() {
 
 std::vector<std::pair<std::string, std::string>> EncodeInstanceBoxFiles(const InstanceBoxSet& set,
                                                                         const InstanceBoxSource& source) {
-  nlohmann::json instances = nlohmann::json::array();
+  nlohmann::ordered_json instances = nlohmann::ordered_json::array();
   std::vector<double> aabb, upright, obb;
   for (const InstanceBox& b : set.boxes) {
     const std::vector<double> ac(b.aabb.centre.begin(), b.aabb.centre.end()), as(b.aabb.size.begin(), b.aabb.size.end());
-    nlohmann::json j = {{"instance", b.instance}, {"label", b.label}};
+    nlohmann::ordered_json j = {{"instance", b.instance}, {"label", b.label}};
     if (auto it = source.raw_labels.find(b.instance); it != source.raw_labels.end()) j["raw_label"] = it->second;
     j["points"] = b.points;
     j["label_points"] = b.label_points;
@@ -53,7 +53,7 @@ std::vector<std::pair<std::string, std::string>> EncodeInstanceBoxFiles(const In
     const std::vector<double> r = RowMajor(b.obb.rotation);
     obb.insert(obb.end(), r.begin(), r.end());
   }
-  const nlohmann::json doc = {{"source", source.source}, {"frame", source.frame}, {"instances", instances}};
+  const nlohmann::ordered_json doc = {{"source", source.source}, {"frame", source.frame}, {"instances", instances}};
   const std::vector<std::string> suffix = InstanceBoxFileSuffixes();
   return {{suffix[0], doc.dump(1) + "\n"}, {suffix[1], F8(7, aabb)}, {suffix[2], F8(8, upright)}, {suffix[3], F8(15, obb)}};
 }
