@@ -9,6 +9,7 @@
 
 #include "annotate/aruco.h"
 #include "formats/aruco_io.h"
+#include "formats/dataset_paths.h"
 #include "formats/image_io.h"
 #include "formats/image_sequence.h"
 #include "libdata/parallel.h"
@@ -89,8 +90,8 @@ void AddArucoTrackCommand(CLI::App& aruco, int& exit_code) {
       "neighbours are more than 30 degrees apart, as in sparse photo sets, are not checked).\n"
       "Output JSON (lengths in mm): board, camera, source, options and per frame index, image, verdict, reason,\n"
       "markers, rms_px, cam_R_b2c (9, row-major), cam_t_b2c (3) = cam_from_board. `aruco label` reads it.\n"
-      "--overlays DIR writes one PNG per frame: markers with ids (green), reprojected board corners (magenta),\n"
-      "board axes x/y/z (red/green/blue), verdict.\n"
+      "--overlays DIR writes one PNG per frame (named like the image; 000012.png for video frame 12): markers\n"
+      "with ids (green), reprojected board corners (magenta), board axes x/y/z (red/green/blue), verdict.\n"
       "Example:\n"
       "  gtforge aruco track out/capture/rgb --camera out/capture/camera.json --board samples/aruco/board.json \\\n"
       "      -o out/track.json --overlays out/track_overlays\n"
@@ -169,7 +170,8 @@ void AddArucoTrackCommand(CLI::App& aruco, int& exit_code) {
     if (overlays) {
       ForEachFrameBatch(sequence, a->threads, [&](int i, const Image8& image) {
         detections[i].track = result.frames[i];
-        WritePng(overlays->path() / (fs::path(sequence.Name(i)).stem().string() + ".png"),
+        const std::string stem = sequence.is_video() ? PadId(i, 6) : fs::path(sequence.Name(i)).stem().string();
+        WritePng(overlays->path() / (stem + ".png"),
                  DrawTrackOverlay(image, detections[i], result.board, result.camera), 1);
       });
     }
