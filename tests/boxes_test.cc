@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 using testing::RunGtforge;
 using testing::TempDir;
 
-std::string Q(const fs::path& p) { return "'" + p.string() + "'"; }
+using testing::Q;
 
 // The 8 corners and `extra` random interior/surface samples of a cuboid.
 std::vector<Eigen::Vector3d> Cuboid(const Eigen::Vector3d& centre, const Eigen::Vector3d& size,

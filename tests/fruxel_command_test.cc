@@ -48,7 +48,7 @@ void WriteDataset(const fs::path& root, const TriangleMesh& obj1) {
   WriteSceneGt(root / "train" / "000000" / "scene_gt.json", gt);
 }
 
-std::string Q(const fs::path& p) { return "'" + p.string() + "'"; }
+using testing::Q;
 
 // Debian's python3-numpy is installed for the system interpreter (not a pyenv python3 on PATH).
 bool HaveNumpy() { return std::system("/usr/bin/python3 -c 'import numpy' >/dev/null 2>&1") == 0; }

@@ -32,7 +32,7 @@ std::string SmallSpec() {
   })";
 }
 
-std::string Q(const fs::path& p) { return "'" + p.string() + "'"; }
+using testing::Q;
 
 TEST(RenderFruxel, WritesTheFruxelPassAndMatchesGtforgeFruxel) {
   TempDir dir;

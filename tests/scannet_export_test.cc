@@ -32,7 +32,7 @@ const char* kScene = "scene0000_00";
 fs::path SampleScan() { return testing::SourceDir() / "samples" / "scannet" / kScene; }
 fs::path LabelsTsv() { return testing::SourceDir() / "samples" / "scannet" / "scannetv2-labels.combined.tsv"; }
 
-std::string Q(const fs::path& p) { return "'" + p.string() + "'"; }
+using testing::Q;
 
 // A copy of the sample scan under dir/name (renamed files when name differs).
 fs::path CopyScan(const fs::path& dir, const std::string& name = kScene) {

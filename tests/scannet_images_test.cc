@@ -26,7 +26,7 @@ using nlohmann::json;
 using testing::RunGtforge;
 using testing::TempDir;
 
-std::string Q(const fs::path& p) { return "'" + p.string() + "'"; }
+using testing::Q;
 
 constexpr int kFrames = 40, kDepthW = 32, kDepthH = 24;
 const std::set<int> kInvalid = {5, 13, 22};

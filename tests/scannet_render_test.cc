@@ -28,7 +28,7 @@ using nlohmann::json;
 using testing::RunGtforge;
 using testing::TempDir;
 
-std::string Q(const fs::path& p) { return "'" + p.string() + "'"; }
+using testing::Q;
 fs::path Samples() { return testing::SourceDir() / "samples"; }
 std::string Stem(int im) { return std::string(6 - std::to_string(im).size(), '0') + std::to_string(im); }
 

@@ -20,7 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 using testing::TempDir;
 
-std::string Q(const fs::path& p) { return "'" + p.string() + "'"; }
+using testing::Q;
 
 // The content both writers produce (the Python below spells out the same formulas).
 constexpr int kFrames = 4, kDepthW = 16, kDepthH = 12, kInvalidFrame = 2;

@@ -30,6 +30,9 @@ struct CommandResult {
   std::string output;  // stdout and stderr together
 };
 
+// `path` in single quotes, for the shell command lines given to RunGtforge.
+inline std::string Q(const std::filesystem::path& path) { return "'" + path.string() + "'"; }
+
 // Runs the built `gtforge` binary with `args` (a shell-quoted string).
 CommandResult RunGtforge(const std::string& args);
 
