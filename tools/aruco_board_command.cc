@@ -1,7 +1,6 @@
 // gtforge aruco board: a printable GridBoard PNG at an exact scale, and its board spec JSON.
 #include <cmath>
 #include <cstdio>
-#include <iostream>
 #include <memory>
 
 #include "annotate/aruco.h"

@@ -2,7 +2,6 @@
 // propagated poses, rendered masks and gt_info (annotate/board_labels.h).
 #include <algorithm>
 #include <cstdio>
-#include <iostream>
 #include <map>
 #include <memory>
 

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
-#include <sstream>
 
 #include "annotate/aruco.h"
 #include "annotate/board_capture_sim.h"

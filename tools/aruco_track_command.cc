@@ -2,7 +2,6 @@
 // with quality and a verdict (annotate/aruco.h, libdata/board_track.h).
 #include <algorithm>
 #include <cstdio>
-#include <iostream>
 #include <map>
 #include <memory>
 #include <sstream>
