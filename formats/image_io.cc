@@ -10,6 +10,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -277,6 +278,25 @@ ImageF ReadExrDepth(const fs::path& path) {
   } catch (const std::exception& e) {
     Fail(path, std::string("cannot read EXR: ") + e.what());
   }
+}
+
+Image16 QuantizeDepth(const ImageF& depth_m, double unit_mm) {
+  Image16 out(depth_m.width, depth_m.height, 1, 0);
+  for (size_t i = 0; i < depth_m.data.size(); ++i) {
+    const double v = std::round(depth_m.data[i] * 1000.0 / unit_mm);
+    out.data[i] = (v > 0 && v <= 65535) ? static_cast<uint16_t>(v) : 0;
+  }
+  return out;
+}
+
+Image8 EncodeNormals8(const ImageF& n) {
+  Image8 out(n.width, n.height, 3, 0);
+  for (size_t i = 0; i < n.data.size(); i += 3) {
+    if (n.data[i] == 0 && n.data[i + 1] == 0 && n.data[i + 2] == 0) continue;
+    for (int k = 0; k < 3; ++k)
+      out.data[i + k] = static_cast<uint8_t>(std::lround((n.data[i + k] + 1) * 0.5 * 255));
+  }
+  return out;
 }
 
 }  // namespace gtforge

@@ -12,6 +12,13 @@ namespace gtforge {
 
 // 8-bit PNG with 1 (grey), 3 (RGB) or 4 (RGBA) channels; zlib level 0..9 (deterministic output).
 void WritePng(const std::filesystem::path& path, const Image8& image, int compression = 3);
+
+// Depth in metres -> uint16 in units of `unit_mm` millimetres (BOP depth_scale, ScanNet
+// depthShift): round(z_mm / unit_mm); 0 where there is no depth or the value does not fit.
+Image16 QuantizeDepth(const ImageF& depth_m, double unit_mm);
+// Camera-frame unit normals (3 floats per pixel, all 0 = no hit) -> 8-bit RGB:
+// channel = round((n + 1) / 2 * 255), 0 where there is no hit.
+Image8 EncodeNormals8(const ImageF& normals);
 // 16-bit single-channel PNG (BOP depth), encoded here (filter Up on every row, zlib level 0..9).
 void WritePng16(const std::filesystem::path& path, const Image16& image, int compression = 3);
 // A 0/1 mask as a single-channel 0/255 PNG (BOP mask / mask_visib).

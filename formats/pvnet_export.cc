@@ -11,6 +11,7 @@
 #include "formats/image_io.h"
 #include "formats/keypoints_io.h"
 #include "formats/npy.h"
+#include "formats/output_folder.h"
 #include "formats/ply_writer.h"
 #include "libdata/parallel.h"
 
@@ -21,14 +22,6 @@ namespace fs = std::filesystem;
 namespace {
 
 // OUT as an absolute path without a trailing separator.
-fs::path CleanOutput(const fs::path& out) {
-  fs::path p = fs::absolute(out).lexically_normal();
-  if (p.filename().empty()) p = p.parent_path();
-  return p;
-}
-
-bool NonEmptyDir(const fs::path& p) { return fs::is_directory(p) && !fs::is_empty(p); }
-
 std::string MatrixText(const Eigen::Matrix3d& k) {
   std::string text;
   char line[128];
@@ -90,10 +83,7 @@ PvnetExportPlan PlanPvnetExport(const PvnetExportOptions& o) {
   if (!fs::is_directory(plan.scene_dir))
     throw std::runtime_error(plan.scene_dir.string() + ": no scene " + std::to_string(o.scene_id) + " in split \"" +
                              o.split + "\"");
-  const fs::path out = CleanOutput(o.output);
-  if (NonEmptyDir(out) && !o.overwrite)
-    throw std::runtime_error(out.string() + ": exists and is not empty (use --overwrite to replace it)");
-  if (fs::exists(out) && !fs::is_directory(out)) throw std::runtime_error(out.string() + ": exists and is not a folder");
+  CheckFolderWritable(o.output, o.overwrite);  // StagedFolder checks again when writing
   plan.model_path = paths.ModelPath(o.obj_id);
   if (!fs::is_regular_file(plan.model_path))
     throw std::runtime_error(plan.model_path.string() + ": no model for obj_id " + std::to_string(o.obj_id));
@@ -160,29 +150,21 @@ PvnetExportPlan PlanPvnetExport(const PvnetExportOptions& o) {
 void WritePvnetExport(const PvnetExportOptions& o, const PvnetExportPlan& plan, const TriangleMesh& model,
                       double diameter, const std::vector<Eigen::Vector3f>& fps,
                       const std::vector<Eigen::Vector3f>& corners) {
-  const fs::path out = CleanOutput(o.output);
-  const fs::path staging = out.parent_path() / ("." + out.filename().string() + ".gtforge-partial");
-  fs::remove_all(staging);
-  try {
-    fs::create_directories(staging / "rgb");
-    fs::create_directories(staging / "mask");
-    fs::create_directories(staging / "pose");
-    WritePly(staging / "model.ply", model, 1.0, /*binary=*/false);
-    WriteFileAtomic(staging / "camera.txt", MatrixText(plan.K));
-    char line[64];
-    std::snprintf(line, sizeof line, "%.18e\n", diameter);
-    WriteFileAtomic(staging / "diameter.txt", line);
-    if (!fps.empty()) WritePointsText(staging / "fps.txt", fps);
-    if (!corners.empty()) WritePointsText(staging / "corners.txt", corners);
-    ParallelFor(static_cast<int>(plan.frames.size()), o.threads,
-                [&](int i) { WriteFrame(o, plan.frames[i], staging, i); });
-    if (fs::exists(out)) fs::remove_all(out);
-    fs::rename(staging, out);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(staging, ec);
-    throw;
-  }
+  StagedFolder out(o.output, {o.overwrite});
+  const fs::path& staging = out.path();
+  fs::create_directories(staging / "rgb");
+  fs::create_directories(staging / "mask");
+  fs::create_directories(staging / "pose");
+  WritePly(staging / "model.ply", model, 1.0, /*binary=*/false);
+  WriteFileAtomic(staging / "camera.txt", MatrixText(plan.K));
+  char line[64];
+  std::snprintf(line, sizeof line, "%.18e\n", diameter);
+  WriteFileAtomic(staging / "diameter.txt", line);
+  if (!fps.empty()) WritePointsText(staging / "fps.txt", fps);
+  if (!corners.empty()) WritePointsText(staging / "corners.txt", corners);
+  ParallelFor(static_cast<int>(plan.frames.size()), o.threads,
+              [&](int i) { WriteFrame(o, plan.frames[i], staging, i); });
+  out.Commit();
 }
 
 }  // namespace gtforge

@@ -20,6 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 using testing::CountFiles;
 using testing::RunGtforge;
+using testing::Snapshot;
 using testing::TempDir;
 
 // A small, fast spec on the demo models: 2 scenes x 3 frames at 128x96.
@@ -42,14 +43,6 @@ fs::path WriteSpec(const TempDir& dir, const nlohmann::json& spec, const std::st
   const fs::path p = dir / name;
   WriteFileAtomic(p, spec.dump(2));
   return p;
-}
-
-// Every file below `root` with its bytes, keyed by relative path.
-std::map<std::string, std::string> Snapshot(const fs::path& root) {
-  std::map<std::string, std::string> files;
-  for (const auto& e : fs::recursive_directory_iterator(root))
-    if (e.is_regular_file()) files[fs::relative(e.path(), root).string()] = ReadFileBytes(e.path());
-  return files;
 }
 
 TEST(RenderDataset, MasksPartitionVisiblePixelsAndGtInfoMatchesBruteForce) {

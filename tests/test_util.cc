@@ -2,6 +2,8 @@
 
 #include <array>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <random>
 #include <stdexcept>
 
@@ -24,9 +26,9 @@ TempDir::~TempDir() {
   std::filesystem::remove_all(path_, ec);
 }
 
-CommandResult RunGtforge(const std::string& args) {
+namespace {
+CommandResult RunShell(const std::string& cmd) {
   CommandResult r;
-  const std::string cmd = std::string("'") + GTFORGE_BINARY + "' " + args + " 2>&1";
   FILE* pipe = popen(cmd.c_str(), "r");
   if (!pipe) throw std::runtime_error("popen failed: " + cmd);
   std::array<char, 4096> buf;
@@ -36,8 +38,30 @@ CommandResult RunGtforge(const std::string& args) {
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
 }
+}  // namespace
+
+CommandResult RunGtforge(const std::string& args) {
+  return RunShell(std::string("'") + GTFORGE_BINARY + "' " + args + " 2>&1");
+}
+
+CommandResult RunGtforgeIn(const std::filesystem::path& dir, const std::string& args) {
+  return RunShell("cd " + Q(dir) + " && '" + GTFORGE_BINARY + "' " + args + " 2>&1");
+}
+
+std::map<std::string, std::string> Snapshot(const std::filesystem::path& root) {
+  std::map<std::string, std::string> files;
+  if (!std::filesystem::exists(root)) return files;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(root)) {
+    if (!e.is_regular_file()) continue;
+    std::ifstream in(e.path(), std::ios::binary);
+    files[e.path().lexically_relative(root).generic_string()] =
+        std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  return files;
+}
 
 std::filesystem::path SourceDir() { return GTFORGE_SOURCE_DIR; }
+std::filesystem::path GtforgeBinary() { return GTFORGE_BINARY; }
 std::filesystem::path AssimpModelsDir() { return ASSIMP_TESTMODELS_DIR; }
 
 int CountFiles(const std::filesystem::path& dir) {

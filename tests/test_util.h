@@ -3,6 +3,7 @@
 
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -35,8 +36,15 @@ inline std::string Q(const std::filesystem::path& path) { return "'" + path.stri
 
 // Runs the built `gtforge` binary with `args` (a shell-quoted string).
 CommandResult RunGtforge(const std::string& args);
+// The same with `dir` as the working folder.
+CommandResult RunGtforgeIn(const std::filesystem::path& dir, const std::string& args);
+
+// Every regular file below `root` with its bytes, keyed by '/'-separated relative path; empty
+// when `root` does not exist.
+std::map<std::string, std::string> Snapshot(const std::filesystem::path& root);
 
 std::filesystem::path SourceDir();        // the repository root
+std::filesystem::path GtforgeBinary();    // the built gtforge binary
 std::filesystem::path AssimpModelsDir();  // Debian's assimp-testmodels
 
 // Number of regular files below `dir` (recursively); 0 when it does not exist.

@@ -6,6 +6,7 @@
 #include "annotate/aruco.h"
 #include "formats/aruco_io.h"
 #include "formats/image_io.h"
+#include "formats/output_folder.h"
 #include "tools/aruco_commands.h"
 #include "tools/cli.h"
 
@@ -51,7 +52,7 @@ void AddArucoBoardCommand(CLI::App& aruco, int& exit_code) {
   cmd->add_option("--first-id", a->first_id, "id of the top-left marker")->check(CLI::NonNegativeNumber);
   cmd->add_option("--dpi", a->dpi, "print resolution (dots per inch)")->check(CLI::PositiveNumber);
   cmd->add_option("--margin-mm", a->margin_mm, "white margin around the grid in mm")->check(CLI::NonNegativeNumber);
-  cmd->add_flag("--overwrite", a->overwrite, "replace existing files");
+  cmd->add_flag("--overwrite", a->overwrite, "replace board files gtforge wrote");
   cmd->callback([a, &exit_code] {
     ArucoBoardSpec board;
     board.dictionary = a->dictionary;
@@ -64,14 +65,17 @@ void AddArucoBoardCommand(CLI::App& aruco, int& exit_code) {
     const fs::path image_path = a->output;
     if (image_path.extension() != ".png") throw std::runtime_error(a->output + ": the board image must be a .png");
     const fs::path spec_path = a->spec.empty() ? fs::path(image_path).replace_extension(".json") : fs::path(a->spec);
-    for (const fs::path& p : {image_path, spec_path})
-      if (fs::exists(p) && !a->overwrite) throw std::runtime_error(p.string() + " exists; pass --overwrite to replace it");
+    if (image_path.lexically_normal() == spec_path.lexically_normal())
+      throw CLI::ValidationError("--spec", "must differ from the board image " + a->output);
+    StagedFile image_out(image_path, a->overwrite), spec_out(spec_path, a->overwrite);
     const double px_per_metre = a->dpi / 0.0254;
     const int margin_px = static_cast<int>(std::lround(a->margin_mm / 1000 * px_per_metre));
     const Image8 image = DrawBoard(board, px_per_metre, margin_px);
-    WritePng(image_path, image, 9);
-    WriteBoardSpec(spec_path, board, BoardPrintInfo{image_path.filename().string(), a->dpi, margin_px, image.width,
+    WritePng(image_out.path(), image, 9);
+    WriteBoardSpec(spec_out.path(), board, BoardPrintInfo{image_path.filename().string(), a->dpi, margin_px, image.width,
                                                     image.height});
+    image_out.Commit();
+    spec_out.Commit();
     const double marker_px = board.marker_length * px_per_metre;
     std::printf("wrote %s (%d x %d px = %.1f x %.1f mm at %g DPI) and %s\n", image_path.string().c_str(), image.width,
                 image.height, image.width / a->dpi * 25.4, image.height / a->dpi * 25.4, a->dpi,

@@ -13,13 +13,13 @@
 #include "formats/dataset_paths.h"
 #include "formats/image_io.h"
 #include "formats/ply_writer.h"
+#include "formats/output_folder.h"
 #include "libdata/parallel.h"
 #include "render/ray_scene.h"
 #include "tools/aruco_commands.h"
 #include "tools/board_objects.h"
 #include "tools/cli.h"
 #include "tools/progress.h"
-#include "tools/staged_folder.h"
 
 namespace gtforge {
 
@@ -73,7 +73,7 @@ void AddArucoLabelCommand(CLI::App& aruco, int& exit_code) {
   cmd->add_option("--split", a->split, "BOP split folder (default train_real)");
   cmd->add_option("--scene-id", a->scene_id, "BOP scene id (default 0)")->check(CLI::NonNegativeNumber);
   cmd->add_option("-j,--threads", a->threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
-  cmd->add_flag("--overwrite", a->overwrite, "replace an existing dataset in OUT");
+  cmd->add_flag("--overwrite", a->overwrite, "replace a dataset gtforge wrote in OUT");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress");
   cmd->callback([a, &exit_code] {
     const TrackResult track = ReadTrackResult(a->track);
@@ -100,7 +100,7 @@ void AddArucoLabelCommand(CLI::App& aruco, int& exit_code) {
         if (!fs::is_regular_file(depth_path(i)))
           throw std::runtime_error(depth_path(i).string() + ": missing depth frame for " + sequence.Name(i));
 
-    StagedFolder out(a->output, a->overwrite, "camera.json");
+    StagedFolder out(a->output, {a->overwrite});
     const DatasetPaths paths(out.path(), DatasetLayout::kBop);
     const fs::path scene_dir = paths.SceneDir(a->split, a->scene_id);
     std::vector<MeshInstance> instances;

@@ -10,13 +10,12 @@
 #include "formats/bop_io.h"
 #include "formats/dataset_paths.h"
 #include "formats/image_io.h"
+#include "formats/output_folder.h"
 #include "libdata/parallel.h"
 #include "tools/aruco_commands.h"
 #include "tools/board_objects.h"
 #include "tools/cli.h"
-#include "tools/dataset_generator.h"
 #include "tools/progress.h"
-#include "tools/staged_folder.h"
 
 namespace gtforge {
 
@@ -60,7 +59,7 @@ void AddArucoSimulateCommand(CLI::App& aruco, int& exit_code) {
   cmd->add_option("--noise", a->sim.noise_sigma, "sensor noise sigma in grey levels (2)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--seed", a->sim.seed, "seed of jitter and noise (0)");
   cmd->add_option("-j,--threads", a->sim.threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
-  cmd->add_flag("--overwrite", a->overwrite, "replace an existing capture in OUT");
+  cmd->add_flag("--overwrite", a->overwrite, "replace a capture gtforge wrote in OUT");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress");
   cmd->callback([a, &exit_code] {
     BoardCaptureOptions o = a->sim;
@@ -83,7 +82,7 @@ void AddArucoSimulateCommand(CLI::App& aruco, int& exit_code) {
     for (size_t i = 0; i < objects.meshes.size(); ++i) sim_objects.push_back({objects.meshes[i], objects.board_from_model[i]});
     const BoardCaptureSimulator simulator(o, std::move(sim_objects));
 
-    StagedFolder out(a->output, a->overwrite, "truth.json");
+    StagedFolder out(a->output, {a->overwrite});
     TrackResult truth;
     truth.board = o.board;
     truth.camera.pinhole = o.camera;

@@ -11,11 +11,11 @@
 #include "formats/dataset_paths.h"
 #include "formats/image_io.h"
 #include "formats/image_sequence.h"
+#include "formats/output_folder.h"
 #include "libdata/parallel.h"
 #include "tools/aruco_commands.h"
 #include "tools/cli.h"
 #include "tools/progress.h"
-#include "tools/staged_folder.h"
 
 namespace gtforge {
 
@@ -121,7 +121,7 @@ void AddArucoTrackCommand(CLI::App& aruco, int& exit_code) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--overlays", a->overlays, "folder for one overlay PNG per frame");
   cmd->add_option("-j,--threads", a->threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
-  cmd->add_flag("--overwrite", a->overwrite, "replace existing output");
+  cmd->add_flag("--overwrite", a->overwrite, "replace a track result and overlays gtforge wrote");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress");
   cmd->callback([a, &exit_code] {
     a->track.refinement = CornerRefinementFromName(a->refine);
@@ -129,8 +129,7 @@ void AddArucoTrackCommand(CLI::App& aruco, int& exit_code) {
     result.board = ReadBoardSpec(a->board);
     CheckBoard(result.board);
     result.camera = ReadCaptureCamera(a->camera);
-    const fs::path output(a->output);
-    if (fs::exists(output) && !a->overwrite) throw std::runtime_error(a->output + " exists; pass --overwrite to replace it");
+    StagedFile output(a->output, a->overwrite);  // checked now, published at the end
     const ImageSequence sequence{fs::path(a->source)};
     result.source = {sequence.is_video() ? "video" : "folder", fs::absolute(a->source).lexically_normal()};
     std::ostringstream opts;
@@ -141,7 +140,7 @@ void AddArucoTrackCommand(CLI::App& aruco, int& exit_code) {
     const BoardTracker tracker(result.board, result.camera, a->track);
     SetOpenCvThreads(1);  // frames run in parallel instead
     std::unique_ptr<StagedFolder> overlays;
-    if (!a->overlays.empty()) overlays = std::make_unique<StagedFolder>(a->overlays, a->overwrite, "");
+    if (!a->overlays.empty()) overlays = std::make_unique<StagedFolder>(a->overlays, StagedFolder::Options{a->overwrite});
 
     const int n = sequence.size();
     std::vector<BoardDetection> detections(n);
@@ -174,8 +173,9 @@ void AddArucoTrackCommand(CLI::App& aruco, int& exit_code) {
                  DrawTrackOverlay(image, detections[i], result.board, result.camera), 1);
       });
     }
-    WriteTrackResult(output, result);
+    WriteTrackResult(output.path(), result);
     if (overlays) overlays->Commit();
+    output.Commit();
     PrintTrackSummary(result.frames);
     exit_code = 0;
   });

@@ -110,7 +110,7 @@ void AddBoxesCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--labels", args->labels,
                   "ScanNet scans: scannetv2-labels.combined.tsv (default: the repository's samples/scannet copy)");
   cmd->add_option("-j,--threads", args->threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
-  cmd->add_flag("--overwrite", args->overwrite, "replace existing output files");
+  cmd->add_flag("--overwrite", args->overwrite, "replace output files gtforge wrote");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress");
   cmd->callback([args, &exit_code] {
     const BoxesArgs& a = *args;
@@ -156,10 +156,7 @@ void AddBoxesCommand(CLI::App& app, int& exit_code) {
                                  std::to_string(set.small_instances) + " with fewer than " +
                                  std::to_string(a.min_points) + " points)");
       for (auto& [suffix, bytes] : EncodeInstanceBoxFiles(set, c.source)) {
-        const fs::path path = out / (c.name + suffix);
-        if (!a.overwrite && fs::exists(path))
-          throw std::runtime_error(path.string() + " exists; pass --overwrite to replace it");
-        files.emplace_back(path, std::move(bytes));
+        files.emplace_back(c.name + suffix, std::move(bytes));  // relative to out
       }
       instances += set.boxes.size();
       ignored_points += set.ignored_points;
@@ -169,7 +166,7 @@ void AddBoxesCommand(CLI::App& app, int& exit_code) {
       progress.Advance();
     }
     progress.Finish();
-    for (const auto& [path, bytes] : files) WriteFileAtomic(path, bytes);
+    WriteOutputFiles(out, files, a.overwrite);
     std::printf("wrote %s: %zu input(s), %zu instance box(es); skipped %zu point(s) of the ignored instance id, "
                 "%zu instance(s) of the ignored label, %zu with fewer than %zu points; %zu instance(s) with mixed "
                 "labels (labelled by their most frequent one)\n",

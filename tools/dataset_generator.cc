@@ -5,7 +5,6 @@
 #include <fstream>
 #include <functional>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "annotate/camera_views.h"
@@ -17,6 +16,7 @@
 #include "formats/dataset_paths.h"
 #include "formats/image_io.h"
 #include "formats/mesh_io.h"
+#include "formats/output_folder.h"
 #include "formats/ply_writer.h"
 #include "formats/sixd_io.h"
 #include "libdata/parallel.h"
@@ -41,43 +41,6 @@ Image8 ToRgb(const Image8& img) {
   return rgb;
 }
 
-// Camera-frame normals as an 8-bit RGB PNG: channel = round((n + 1) / 2 * 255), 0 = no hit.
-Image8 NormalPng(const ImageF& n) {
-  Image8 out(n.width, n.height, 3, 0);
-  for (size_t i = 0; i < n.data.size(); i += 3) {
-    if (n.data[i] == 0 && n.data[i + 1] == 0 && n.data[i + 2] == 0) continue;
-    for (int k = 0; k < 3; ++k)
-      out.data[i + k] = static_cast<uint8_t>(std::lround((n.data[i + k] + 1) * 0.5 * 255));
-  }
-  return out;
-}
-
-nlohmann::json GtInfoRecord(const std::vector<GtInfo>& infos) {
-  nlohmann::json j = nlohmann::json::array();
-  for (const GtInfo& g : infos) {
-    j.push_back({{"bbox_obj", g.bbox_obj}, {"bbox_visib", g.bbox_visib},
-                 {"px_count_all", g.px_count_all}, {"px_count_valid", g.px_count_valid},
-                 {"px_count_visib", g.px_count_visib}, {"visib_fract", g.visib_fract}});
-  }
-  return j;
-}
-
-std::vector<GtInfo> ReadGtInfoRecord(const fs::path& path) {
-  const nlohmann::json j = nlohmann::json::parse(ReadFileBytes(path));
-  std::vector<GtInfo> out;
-  for (const auto& e : j) {
-    GtInfo g;
-    g.bbox_obj = e.at("bbox_obj").get<std::array<int, 4>>();
-    g.bbox_visib = e.at("bbox_visib").get<std::array<int, 4>>();
-    g.px_count_all = e.at("px_count_all").get<int>();
-    g.px_count_valid = e.at("px_count_valid").get<int>();
-    g.px_count_visib = e.at("px_count_visib").get<int>();
-    g.visib_fract = e.at("visib_fract").get<double>();
-    out.push_back(g);
-  }
-  return out;
-}
-
 // A fingerprint of everything that determines the output, so --resume refuses a changed job.
 std::string RunFingerprint(const SceneSpec& spec, const GeneratorOptions& o) {
   std::string s = ReadFileBytes(spec.source);
@@ -87,52 +50,8 @@ std::string RunFingerprint(const SceneSpec& spec, const GeneratorOptions& o) {
   return std::to_string(h);
 }
 
-bool HasEntries(const fs::path& dir) {
-  return fs::exists(dir) && fs::directory_iterator(dir) != fs::directory_iterator();
-}
-
-// Checks the output folder against --resume / --overwrite before anything is written.
-void PrepareOutput(const SceneSpec& spec, const GeneratorOptions& o) {
-  const fs::path partial = o.output / kPartialDir;
-  const fs::path fingerprint_file = partial / "run.txt";
-  if (o.resume) {
-    if (!fs::exists(fingerprint_file)) {
-      if (!HasEntries(o.output)) return;  // nothing to resume: a fresh run
-      throw std::runtime_error(o.output.string() + ": --resume: no interrupted gtforge run here (" +
-                               fingerprint_file.string() + " is missing); the dataset is complete "
-                               "or was not written by gtforge render");
-    }
-    if (ReadFileBytes(fingerprint_file) != RunFingerprint(spec, o)) {
-      throw std::runtime_error(o.output.string() + ": --resume: the spec or layout changed since "
-                               "the interrupted run; use --overwrite to start again");
-    }
-    return;
-  }
-  if (!HasEntries(o.output)) return;
-  if (!o.overwrite) {
-    throw std::runtime_error(o.output.string() +
-                             ": output folder is not empty (use --overwrite to replace a dataset, "
-                             "--resume to continue an interrupted run)");
-  }
-  const bool ours = fs::exists(o.output / "camera.json") || fs::exists(o.output / "camera.yml") ||
-                    fs::exists(partial);
-  if (!ours) {
-    throw std::runtime_error(o.output.string() + ": --overwrite refuses a folder that holds no "
-                             "gtforge dataset (no camera.json, camera.yml or " + kPartialDir + ")");
-  }
-  fs::remove_all(o.output);
-}
-
 }  // namespace
 
-Image16 QuantizeDepth(const ImageF& depth_m, double unit_mm) {
-  Image16 out(depth_m.width, depth_m.height, 1, 0);
-  for (size_t i = 0; i < depth_m.data.size(); ++i) {
-    const double v = std::round(depth_m.data[i] * 1000.0 / unit_mm);
-    out.data[i] = (v > 0 && v <= 65535) ? static_cast<uint16_t>(v) : 0;
-  }
-  return out;
-}
 
 DatasetGenerator::DatasetGenerator(SceneSpec spec) : spec_(std::move(spec)), library_({}) {
   std::map<int, size_t> model_index;
@@ -253,7 +172,7 @@ void DatasetGenerator::WriteFrameImages(const DatasetPaths& paths, const fs::pat
   if (spec_.render.depth_exr)
     writes.push_back([&] { WriteExrDepth(scene_dir / "depth_exr" / (paths.ImageStem(im) + ".exr"), f.buffers.depth); });
   if (spec_.render.normals)
-    writes.push_back([&] { WritePng(scene_dir / "normal" / (paths.ImageStem(im) + ".png"), NormalPng(f.buffers.normals), 1); });
+    writes.push_back([&] { WritePng(scene_dir / "normal" / (paths.ImageStem(im) + ".png"), EncodeNormals8(f.buffers.normals), 1); });
   for (size_t g = 0; g < f.masks.size(); ++g) {
     const int gt_id = static_cast<int>(g);
     writes.push_back([&, g, gt_id] { WriteMaskPng(paths.MaskPath(scene_dir, im, gt_id), f.masks[g]); });
@@ -270,11 +189,16 @@ GenerationSummary DatasetGenerator::Run(const GeneratorOptions& o) const {
   // without output.
   std::vector<ScenePlan> plans;
   for (int s = 0; s < spec_.num_scenes; ++s) plans.push_back(PlanScene(s));
-  PrepareOutput(spec_, o);
-
-  const DatasetPaths paths(o.output, o.layout);
-  const fs::path partial = o.output / kPartialDir;
-  WriteFileAtomic(partial / "run.txt", RunFingerprint(spec_, o));
+  // The dataset is built in a staging folder beside OUT that survives a kill (--resume
+  // continues it) and replaces OUT only when complete.
+  StagedFolder out(o.output, {o.overwrite, /*resumable=*/true, o.resume});
+  const fs::path partial = out.path() / kPartialDir;
+  const fs::path fingerprint_file = partial / "run.txt";
+  if (out.resumed() && (!fs::exists(fingerprint_file) || ReadFileBytes(fingerprint_file) != RunFingerprint(spec_, o)))
+    throw std::runtime_error(o.output.string() + ": --resume: the spec or layout changed since the interrupted run "
+                             "(its partial output is " + out.path().string() + "); use --overwrite to start again");
+  WriteFileAtomic(fingerprint_file, RunFingerprint(spec_, o));
+  const DatasetPaths paths(out.path(), o.layout);
   GenerationSummary summary;
   Progress progress("render", static_cast<long long>(spec_.num_scenes) * spec_.frames_per_scene, o.quiet);
   std::vector<TestTarget> targets;
@@ -288,14 +212,14 @@ GenerationSummary DatasetGenerator::Run(const GeneratorOptions& o) const {
       const fs::path record = partial / spec_.split / std::to_string(plan.scene_id) / (std::to_string(im) + ".json");
       std::vector<GtPose> gt = Poses(plan, im);
       std::vector<GtInfo> gt_info;
-      if (o.resume && fs::exists(record)) {
-        gt_info = ReadGtInfoRecord(record);
+      if (out.resumed() && fs::exists(record)) {
+        gt_info = ReadSceneGtInfo(record).at(im);
         ++summary.frames_resumed;
       } else {
         const RenderedFrame f = Render(plan, scene, im, o.threads);
         WriteFrameImages(paths, scene_dir, im, f, o);
         gt_info = f.gt_info;
-        WriteFileAtomic(record, GtInfoRecord(gt_info).dump());
+        WriteSceneGtInfo(record, {{im, gt_info}});  // the frame's scene_gt_info.json entry
       }
       std::map<int, int> visible_per_obj;
       for (size_t g = 0; g < gt.size(); ++g) {
@@ -325,6 +249,8 @@ GenerationSummary DatasetGenerator::Run(const GeneratorOptions& o) const {
   }
   WriteDatasetFiles(paths, BopCamera{spec_.camera, spec_.depth_scale}, infos, targets);
   fs::remove_all(partial);
+  if (o.before_commit) o.before_commit(out.path());
+  out.Commit();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }

@@ -4,13 +4,16 @@
 // there): every pose in scene_gt refers to the centred model, and explicit poses given in the
 // spec for the file's frame are converted (world_from_centred = world_from_file * T(centre)).
 //
-// Outputs are deterministic (byte-identical for any thread count) and atomic: each frame's
-// images are written first, then a small record of its gt_info under .gtforge_partial/; scene
-// JSON files are (re)written when a scene completes, and dataset-wide files plus the removal
-// of .gtforge_partial/ end the run. --resume skips the frames that have a record.
+// Outputs are deterministic (byte-identical for any thread count) and staged (DESIGN.md §2):
+// the dataset is built in .{OUT}.gtforge-partial/ beside OUT; each frame's images are written
+// first, then a small record of its gt_info under its .gtforge_partial/; scene JSON files are
+// (re)written when a scene completes; dataset-wide files, the removal of the records and the
+// swap into OUT end the run. --resume reopens the partial folder and skips the frames that have
+// a record.
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -32,6 +35,9 @@ struct GeneratorOptions {
   bool quiet = false;
   std::string rgb_format = "png";  // png | jpg
   int stop_after_frames = -1;      // testing aid: exit(75) after writing this many frames
+  // Runs on the complete dataset in its staging folder, before it replaces `output` (the
+  // render --fruxel pass): a failure there leaves the previous output untouched.
+  std::function<void(const std::filesystem::path& staged_dataset)> before_commit;
 };
 
 struct GenerationSummary {
@@ -56,10 +62,6 @@ struct RenderedFrame {
   std::vector<GtInfo> gt_info;
   std::vector<Image8> masks, masks_visib;  // 0/1, one per gt entry
 };
-
-// Depth in metres -> uint16 in units of `unit_mm` millimetres: round(z_mm / unit_mm); 0 where
-// there is no depth or the value does not fit in uint16.
-Image16 QuantizeDepth(const ImageF& depth_m, double unit_mm);
 
 class DatasetGenerator {
  public:

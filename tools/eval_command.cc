@@ -12,6 +12,7 @@
 
 #include "formats/atomic_file.h"
 #include "formats/detection_io.h"
+#include "formats/output_folder.h"
 #include "formats/pr_curve_png.h"
 #include "libdata/parallel.h"
 #include "libdata/scannet_det_classes.h"
@@ -81,17 +82,15 @@ std::string ThresholdTag(double iou) {
 
 int RunEvalDet(const EvalDetArgs& a) {
   const fs::path out(a.output);
-  std::vector<fs::path> outputs = {out / "metrics.json", out / "metrics.csv"};
+  std::vector<fs::path> outputs = {"metrics.json", "metrics.csv"};  // relative to out
   std::set<std::string> tags;
   for (double t : a.iou) {
     if (!(t >= 0 && t < 1)) throw CLI::ValidationError("--iou", "thresholds must be in [0, 1), got " + std::to_string(t));
     if (!tags.insert(ThresholdTag(t)).second)
       throw CLI::ValidationError("--iou", "thresholds must differ in their first two decimals");
-    outputs.push_back(out / ("pr_curve_iou" + ThresholdTag(t) + ".png"));
+    outputs.push_back("pr_curve_iou" + ThresholdTag(t) + ".png");
   }
-  if (!a.overwrite)
-    for (const fs::path& p : outputs)
-      if (fs::exists(p)) throw std::runtime_error(p.string() + " exists (pass --overwrite to replace it)");
+  StagedParts staged(out, outputs, a.overwrite);  // checked now, published by Commit() at the end
   const DetIntLabels labels = a.labels == "nyu40" ? DetIntLabels::kNyu40 : DetIntLabels::kClassIndex;
   const DetGroundTruth gt = ReadDetGroundTruth(a.gt, labels);
   const auto pred = ReadDetPredictions(a.pred, labels);
@@ -131,11 +130,12 @@ int RunEvalDet(const EvalDetArgs& a) {
     }
     char title[96];
     std::snprintf(title, sizeof title, "PR curves at IoU %.2f  (mAP %.2f)", r.iou, 100.0 * r.map);
-    pngs.emplace_back(out / ("pr_curve_iou" + ThresholdTag(r.iou) + ".png"), EncodePrCurvePng(title, curves));
+    pngs.emplace_back("pr_curve_iou" + ThresholdTag(r.iou) + ".png", EncodePrCurvePng(title, curves));
   }
-  WriteFileAtomic(outputs[0], json);
-  WriteFileAtomic(outputs[1], csv);
-  for (const auto& [path, bytes] : pngs) WriteFileAtomic(path, bytes);
+  WriteFileAtomic(staged.path(outputs[0]), json);
+  WriteFileAtomic(staged.path(outputs[1]), csv);
+  for (const auto& [path, bytes] : pngs) WriteFileAtomic(staged.path(path), bytes);
+  staged.Commit();
   std::printf("wrote %s: metrics.json, metrics.csv, %zu PR-curve PNG(s)\n", a.output.c_str(), pngs.size());
   return 0;
 }
@@ -160,7 +160,7 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
   det->add_option("--labels", a->labels, "meaning of integer JSON labels: class (index 0..17) or nyu40")
       ->check(CLI::IsMember({"class", "nyu40"}));
   det->add_option("-j,--threads", a->threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
-  det->add_flag("--overwrite", a->overwrite, "replace existing metrics files");
+  det->add_flag("--overwrite", a->overwrite, "replace metrics files gtforge wrote");
   det->callback([a, &exit_code] { exit_code = RunEvalDet(*a); });
 
   // `gtforge bench eval-det` when the bench command exists (registered before this), else `eval bench`.

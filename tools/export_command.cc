@@ -44,7 +44,7 @@ void AddExportCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("-j,--threads", args->o.threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
   cmd->add_option("--several", args->several, "images with several instances: skip or most-visible")
       ->check(CLI::IsMember({"skip", "most-visible"}));
-  cmd->add_flag("--overwrite", args->o.overwrite, "replace an existing non-empty output folder");
+  cmd->add_flag("--overwrite", args->o.overwrite, "replace an output folder gtforge wrote (never one holding other files)");
   cmd->callback([args, &exit_code] {
     args->o.most_visible_of_several = args->several == "most-visible";
     const PvnetExportOptions& o = args->o;

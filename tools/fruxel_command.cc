@@ -378,7 +378,7 @@ void AddFruxelCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("dataset", a->dataset, "BOP dataset folder (camera.json, models/, {split}/{scene}/)");
   AddFruxelCliOptions(cmd, f, "--");
   cmd->add_option("-j,--threads", a->threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
-  cmd->add_flag("--overwrite", f->o.overwrite, "replace existing fruxel outputs");
+  cmd->add_flag("--overwrite", f->o.overwrite, "replace fruxel outputs gtforge wrote");
   cmd->add_flag("-q,--quiet", f->o.quiet, "no progress output");
   AddConvert(*cmd, exit_code);
   AddShow(*cmd, exit_code);

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 
 #include "annotate/mesh_closure.h"
@@ -14,6 +15,7 @@
 #include "formats/mesh_io.h"
 #include "formats/npy.h"
 #include "formats/npz.h"
+#include "formats/output_folder.h"
 
 namespace gtforge {
 
@@ -24,6 +26,7 @@ namespace {
 struct SceneJob {
   std::string split;
   fs::path dir;
+  fs::path rel;  // dir relative to the dataset
   BopScene scene;
   std::map<int, FruxelGrid> grids;   // per im_id
   std::map<int, fs::path> rgb;       // per im_id, for Z-GAN
@@ -37,7 +40,7 @@ std::vector<fs::path> SortedDirs(const fs::path& dir) {
   return out;
 }
 
-bool NonEmptyDir(const fs::path& p) { return fs::is_directory(p) && !fs::is_empty(p); }
+std::vector<fs::path> ZganParts() { return {"FruxelModels", "ColorImages"}; }
 
 std::vector<SceneJob> FindScenes(const FruxelDatasetOptions& o, const PinholeCamera& image) {
   std::vector<SceneJob> jobs;
@@ -48,6 +51,7 @@ std::vector<SceneJob> FindScenes(const FruxelDatasetOptions& o, const PinholeCam
       SceneJob job;
       job.split = split.filename().string();
       job.dir = dir;
+      job.rel = dir.lexically_relative(o.dataset);
       job.scene = ReadBopSceneFolder(dir);
       for (const auto& [im_id, poses] : job.scene.gt) {
         const auto cam = job.scene.camera.find(im_id);
@@ -175,18 +179,15 @@ FruxelDatasetSummary RunFruxelDataset(const FruxelDatasetOptions& o) {
         mesh_is_open.push_back(!c.bounds_volume);
       }
 
-  // Existing outputs.
-  if (!o.overwrite) {
-    for (const SceneJob& job : jobs) {
-      if (!o.scene_output) break;
-      for (const fs::path& p : {job.dir / "fruxel", job.dir / "scene_fruxel.json"})
-        if (fs::exists(p)) throw std::runtime_error(p.string() + ": exists (use --overwrite to replace it)");
-    }
-    if (!o.zgan_dir.empty())
-      for (const char* sub : {"FruxelModels", "ColorImages"})
-        if (NonEmptyDir(o.zgan_dir / sub))
-          throw std::runtime_error((o.zgan_dir / sub).string() + ": not empty (use --overwrite to replace it)");
+  // Outputs: staged, swapped in when every frame is done (DESIGN.md §2).
+  std::optional<StagedParts> scene_out, zgan_out;
+  if (o.scene_output) {
+    std::vector<fs::path> parts;
+    for (const SceneJob& job : jobs)
+      for (const char* name : {"fruxel", "scene_fruxel.json"}) parts.push_back(job.rel / name);
+    scene_out.emplace(o.dataset, parts, o.overwrite, StagedParts::RootCheck::kAnyFolder);
   }
+  if (!o.zgan_dir.empty()) zgan_out.emplace(o.zgan_dir, ZganParts(), o.overwrite);
   const MeshLibrary library(std::move(meshes));
   const AllHitsLibrary all_hits_library(library);
 
@@ -231,27 +232,33 @@ FruxelDatasetSummary RunFruxelDataset(const FruxelDatasetOptions& o) {
         }
         const NpyDtype dtype = wide ? NpyDtype::kU2 : NpyDtype::kU1;
         if (o.npz)
-          WriteNpz(job.dir / "fruxel" / (stem + ".npz"), "fruxel", dtype, shape, b.data(), b.size());
+          WriteNpz(scene_out->path(job.rel / "fruxel" / (stem + ".npz")), "fruxel", dtype, shape, b.data(), b.size());
         else
-          WriteNpy(job.dir / "fruxel" / (stem + ".npy"), dtype, shape, b.data(), b.size());
+          WriteNpy(scene_out->path(job.rel / "fruxel" / (stem + ".npy")), dtype, shape, b.data(), b.size());
       }
       if (!o.zgan_dir.empty()) {
         const std::string name = job.split + "_" + PadId(job.scene.scene_id, 6) + "_" + stem;
         const fs::path& rgb = job.rgb.at(im_id);
-        WriteFileAtomic(o.zgan_dir / "ColorImages" / (name + rgb.extension().string()), ReadFileBytes(rgb));
+        WriteFileAtomic(zgan_out->path(fs::path("ColorImages") / (name + rgb.extension().string())), ReadFileBytes(rgb));
         const std::string b = OccupancyBytes(vol);
-        WriteNpy(o.zgan_dir / "FruxelModels" / (name + ".npy"), NpyDtype::kU1, shape, b.data(), b.size());
+        WriteNpy(zgan_out->path(fs::path("FruxelModels") / (name + ".npy")), NpyDtype::kU1, shape, b.data(), b.size());
       }
       ++summary.frames;
     }
     if (o.scene_output && any_grid) {
-      WriteFileAtomic(job.dir / "scene_fruxel.json", SceneFruxelJson(o, *any_grid, wide ? "<u2" : "|u1").dump(2) + "\n");
+      WriteFileAtomic(scene_out->path(job.rel / "scene_fruxel.json"), SceneFruxelJson(o, *any_grid, wide ? "<u2" : "|u1").dump(2) + "\n");
     }
     ++summary.scenes;
     if (!o.quiet) std::fprintf(stderr, "gtforge fruxel: %s: %zu frame(s)\n", job.dir.c_str(), job.scene.gt.size());
   }
+  if (zgan_out) zgan_out->Commit();
+  if (scene_out) scene_out->Commit();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
+}
+
+void CheckFruxelZganOutput(const FruxelDatasetOptions& o) {
+  if (!o.zgan_dir.empty()) CheckPartsWritable(o.zgan_dir, ZganParts(), o.overwrite);
 }
 
 }  // namespace gtforge

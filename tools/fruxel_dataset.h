@@ -14,7 +14,8 @@
 // Everything is read and checked before the first file is written: camera, scenes, models
 // (meshes that do not bound a volume are errors naming the file unless open_mesh_drop), every
 // frame's grid (a downsample that does not divide the image size, near >= far, slices = 0),
-// rgb files for Z-GAN, and existing outputs (refused without overwrite). Files are atomic.
+// rgb files for Z-GAN, and existing outputs (refused without overwrite, and with it unless
+// gtforge wrote them). Outputs are staged and swapped in at the end (formats/output_folder.h).
 #pragma once
 
 #include <filesystem>
@@ -51,6 +52,11 @@ FruxelDatasetSummary RunFruxelDataset(const FruxelDatasetOptions& options);
 // options (samples in [1, 16], fraction only with supersampled occupancy), without touching any
 // file; throws std::invalid_argument naming the parameter. RunFruxelDataset checks them too.
 void CheckFruxelDatasetOptions(const FruxelDatasetOptions& options, const PinholeCamera& image);
+
+// Refuses (std::runtime_error) a Z-GAN folder whose FruxelModels/ or ColorImages/ may not be
+// replaced (exists without overwrite, or holds files gtforge did not write); RunFruxelDataset
+// checks it too. For callers that must know before other work (render --fruxel).
+void CheckFruxelZganOutput(const FruxelDatasetOptions& options);
 
 // The parameter names used on the command line and in scene_fruxel.json.
 const char* LabelsName(FruxelLabels labels);

@@ -8,6 +8,7 @@
 #include "annotate/keypoints.h"
 #include "formats/dataset_paths.h"
 #include "formats/keypoints_io.h"
+#include "formats/output_folder.h"
 #include "formats/mesh_io.h"
 #include "libdata/parallel.h"
 #include "tools/cli.h"
@@ -56,8 +57,18 @@ int RunKeypoints(const KeypointsArgs& a) {
   const std::map<int, fs::path> paths = dataset ? DatasetModels(a.input) : std::map<int, fs::path>{{a.obj_id, a.input}};
   const fs::path out = !a.output.empty() ? fs::path(a.output) : dataset ? fs::path(a.input) / "models" : fs::path();
   if (out.empty()) throw CLI::ValidationError("-o,--output", "required when the input is a mesh file");
-  if (fs::exists(out / "keypoints.json") && !a.overwrite)
-    throw std::runtime_error((out / "keypoints.json").string() + " exists (use --overwrite to replace it)");
+  // Checked now, published by Commit() once every model is done. The default OUT is the input
+  // dataset's models/ folder: its files are parts of the dataset (one manifest, at its root),
+  // which may be the working folder.
+  const bool in_dataset = a.output.empty();
+  const fs::path sub = in_dataset ? "models" : "";
+  std::vector<fs::path> parts = {sub / "keypoints.json"};
+  for (const auto& entry : paths) {
+    const std::string prefix = dataset ? "obj_" + PadId(entry.first, 6) + "_" : "";
+    for (const char* name : {"fps.txt", "corners.txt"}) parts.push_back(sub / (prefix + name));
+  }
+  StagedParts staged(in_dataset ? fs::path(a.input) : out, parts, a.overwrite,
+                     in_dataset ? StagedParts::RootCheck::kAnyFolder : StagedParts::RootCheck::kOutputFolder);
 
   // Everything is computed before the first file is written: a model that does not load leaves
   // no output at all.
@@ -72,12 +83,13 @@ int RunKeypoints(const KeypointsArgs& a) {
   }
   for (const auto& [obj_id, m] : models) {
     const std::string prefix = dataset ? "obj_" + PadId(obj_id, 6) + "_" : "";
-    WritePointsText(out / (prefix + "fps.txt"), m.fps);
-    WritePointsText(out / (prefix + "corners.txt"), std::vector<Eigen::Vector3f>(m.corners.begin(), m.corners.end()));
+    WritePointsText(staged.path(sub / (prefix + "fps.txt")), m.fps);
+    WritePointsText(staged.path(sub / (prefix + "corners.txt")), std::vector<Eigen::Vector3f>(m.corners.begin(), m.corners.end()));
     std::printf("obj %d: %zu keypoints + centre on %d %s from %s\n", obj_id, m.fps.size(), m.point_count,
                 m.source == KeypointSource::kSurface ? "surface samples" : "vertices", paths.at(obj_id).string().c_str());
   }
-  WriteKeypointsJson(out / "keypoints.json", models);
+  WriteKeypointsJson(staged.path(sub / "keypoints.json"), models);
+  staged.Commit();
   std::printf("wrote %s (keypoints.json in mm; fps.txt / corners.txt in metres)\n", out.string().c_str());
   return 0;
 }
@@ -112,7 +124,7 @@ void AddKeypointsCommand(CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember({"m", "mm"}));
   cmd->add_option("--obj-id", args->obj_id, "obj_id recorded for a mesh file")->check(CLI::NonNegativeNumber);
   cmd->add_option("-j,--threads", args->threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
-  cmd->add_flag("--overwrite", args->overwrite, "replace an existing keypoints.json");
+  cmd->add_flag("--overwrite", args->overwrite, "replace keypoints files gtforge wrote");
   cmd->callback([args, &exit_code] { exit_code = RunKeypoints(*args); });
   AddKeypointsBench(app, exit_code);
 }

@@ -58,7 +58,7 @@ void AddRenderCommand(CLI::App& app, int& exit_code) {
                         ->check(CLI::NonNegativeNumber);
   cmd->add_option("-j,--threads", args->threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
   cmd->add_flag("--resume", args->resume, "continue an interrupted run in the same folder");
-  cmd->add_flag("--overwrite", args->overwrite, "replace an existing gtforge dataset in the folder");
+  cmd->add_flag("--overwrite", args->overwrite, "replace a dataset gtforge wrote (refused if the folder holds anything else; the old one stays until the new one is complete)");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress output");
   cmd->add_option("--stop-after-frames", args->stop_after,
                   "testing aid: stop (exit 75) after writing N frames, as if killed")->group("");
@@ -103,7 +103,6 @@ void AddRenderCommand(CLI::App& app, int& exit_code) {
     } else {
       if (args->layout != "bop") throw std::invalid_argument("--fruxel needs --layout bop (the fruxel pass reads BOP datasets)");
       fo = ToFruxelDatasetOptions(*fruxel, "--fruxel-");
-      fo.dataset = args->output;
       fo.slicer.threads = args->threads;
       fo.overwrite = args->overwrite || args->resume;
       fo.quiet = args->quiet;
@@ -112,10 +111,7 @@ void AddRenderCommand(CLI::App& app, int& exit_code) {
       } catch (const std::invalid_argument& e) {
         throw std::invalid_argument(std::string("--fruxel: ") + e.what());
       }
-      if (!fo.zgan_dir.empty() && !fo.overwrite)
-        for (const char* sub : {"FruxelModels", "ColorImages"})
-          if (std::filesystem::is_directory(fo.zgan_dir / sub) && !std::filesystem::is_empty(fo.zgan_dir / sub))
-            throw std::runtime_error((fo.zgan_dir / sub).string() + ": not empty (use --overwrite to replace it)");
+      CheckFruxelZganOutput(fo);
       // The models must bound a volume (or --fruxel-open-mesh drop), checked before rendering too.
       for (size_t i = 0; i < spec.models.size() && !fo.open_mesh_drop; ++i) {
         const MeshClosure c = CheckMeshClosure(generator.library().mesh(static_cast<int>(i)));
@@ -133,16 +129,20 @@ void AddRenderCommand(CLI::App& app, int& exit_code) {
     o.quiet = args->quiet;
     o.rgb_format = args->rgb_format;
     o.stop_after_frames = args->stop_after;
+    FruxelDatasetSummary f;
+    if (args->fruxel)  // on the staged dataset, so a failure there leaves the previous OUT as it was
+      o.before_commit = [&](const std::filesystem::path& staged) {
+        fo.dataset = staged;
+        f = RunFruxelDataset(fo);
+      };
     const GenerationSummary s = generator.Run(o);
     std::printf("wrote %s: %d scene(s), %d frame(s) (%d resumed), %zu object model(s), %d annotation(s), "
                 "%zu triangles per scene at most, %.2f s (%.1f frames/s)\n",
                 args->output.c_str(), s.scenes, s.frames, s.frames_resumed, spec.models.size(),
                 s.annotations, s.triangles, s.seconds, s.frames / std::max(s.seconds, 1e-9));
-    if (args->fruxel) {
-      const FruxelDatasetSummary f = RunFruxelDataset(fo);
+    if (args->fruxel)
       std::printf("fruxel: %d scene(s), %d frame(s), %lld rays (%lld unbalanced), %.2f s (%.1f volumes/s)\n", f.scenes,
                   f.frames, f.rays, f.unbalanced_rays, f.seconds, f.frames / std::max(f.seconds, 1e-9));
-    }
     exit_code = 0;
   });
 }

@@ -10,6 +10,7 @@
 
 #include "formats/atomic_file.h"
 #include "formats/npy.h"
+#include "formats/output_folder.h"
 #include "formats/scannet_io.h"
 #include "libdata/parallel.h"
 #include "libdata/random.h"
@@ -80,7 +81,7 @@ void AddScannetCommand(CLI::App& app, int& exit_code) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--seed", args->seed, "seed of the --max-points subset");
   cmd->add_option("-j,--threads", args->threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
-  cmd->add_flag("--overwrite", args->overwrite, "replace existing output files");
+  cmd->add_flag("--overwrite", args->overwrite, "replace output files gtforge wrote");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress");
   cmd->callback([args, &exit_code] {
     const Args& a = *args;
@@ -90,11 +91,9 @@ void AddScannetCommand(CLI::App& app, int& exit_code) {
 
     const bool votenet = a.layout != "mmdet3d", mmdet3d = a.layout != "votenet";
     const fs::path out(a.output);
-    const fs::path vn_dir = a.layout == "both" ? out / "votenet" : out;
-    const fs::path mm_dir = a.layout == "both" ? out / "mmdet3d" : out;
+    const fs::path vn_rel = a.layout == "both" ? "votenet" : "", mm_rel = a.layout == "both" ? "mmdet3d" : "";
     auto names = [&](const std::string& scene) {
       std::vector<fs::path> files;  // relative to out
-      const fs::path vn_rel = fs::relative(vn_dir, out), mm_rel = fs::relative(mm_dir, out);
       if (votenet)
         for (const char* s : {"_vert.npy", "_sem_label.npy", "_ins_label.npy", "_bbox.npy"})
           files.push_back(vn_rel / (scene + s));
@@ -104,28 +103,15 @@ void AddScannetCommand(CLI::App& app, int& exit_code) {
           files.push_back(mm_rel / (scene + s));
       return files;
     };
-    if (!a.overwrite)
-      for (const ScannetScanFolder& j : jobs)
-        for (const fs::path& f : names(j.scene))
-          if (fs::exists(out / f))
-            throw std::runtime_error((out / f).lexically_normal().string() + " exists; pass --overwrite to replace it");
-
-    // Everything goes to a staging folder first and is moved into place only when every scan
-    // succeeded: bad input leaves nothing behind.
-    const bool out_existed = fs::exists(out);
-    const fs::path staging = out / (".gtforge-scannet-staging-" + std::to_string(::getpid()));
-    auto cleanup = [&] {
-      std::error_code ec;
-      fs::remove_all(staging, ec);
-      if (!out_existed) {
-        for (const fs::path& d : {vn_dir, mm_dir})
-          if (d != out && fs::is_empty(d, ec)) fs::remove(d, ec);
-        if (fs::is_empty(out, ec)) fs::remove(out, ec);
-      }
-    };
+    // Everything is staged and moved into place only when every scan succeeded: bad input
+    // leaves nothing behind, --overwrite replaces only files gtforge wrote.
+    std::vector<fs::path> parts;
+    for (const ScannetScanFolder& j : jobs)
+      for (const fs::path& f : names(j.scene)) parts.push_back(f);
+    StagedParts staged(out, parts, a.overwrite);
     std::vector<ScanResult> results(jobs.size());
     std::vector<std::string> notes(jobs.size());
-    try {
+    {
       Progress progress("scannet export", static_cast<long long>(jobs.size()), a.quiet);
       ParallelFor(static_cast<int>(jobs.size()), a.threads, [&](int ji) {
         const ScannetScanFolder& job = jobs[ji];
@@ -165,7 +151,7 @@ void AddScannetCommand(CLI::App& app, int& exit_code) {
         const std::string ins = Npy(NpyDtype::kU4, {nk}, pick1(ex.instance));
         const std::vector<fs::path> files = names(job.scene);
         size_t f = 0;
-        auto put = [&](const std::string& bytes) { WriteFileAtomic(staging / files[f++], bytes); };
+        auto put = [&](const std::string& bytes) { WriteFileAtomic(staged.path(files[f++]), bytes); };
         if (votenet) {
           put(Npy(NpyDtype::kF4, {nk, 6}, pick6(ex.aligned_xyzrgb)));
           put(sem);
@@ -189,16 +175,7 @@ void AddScannetCommand(CLI::App& app, int& exit_code) {
         progress.Advance();
       });
       progress.Finish();
-      for (const ScannetScanFolder& j : jobs)
-        for (const fs::path& f : names(j.scene)) {
-          fs::create_directories((out / f).parent_path());
-          fs::rename(staging / f, out / f);
-        }
-      std::error_code ec;
-      fs::remove_all(staging, ec);
-    } catch (...) {
-      cleanup();
-      throw;
+      staged.Commit();
     }
 
     for (const std::string& note : notes)

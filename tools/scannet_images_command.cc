@@ -15,6 +15,7 @@
 
 #include "formats/atomic_file.h"
 #include "formats/image_io.h"
+#include "formats/output_folder.h"
 #include "formats/scannet_io.h"
 #include "formats/sens_io.h"
 #include "libdata/parallel.h"
@@ -227,7 +228,8 @@ void AddScannetImagesCommand(CLI::App& scannet, int& exit_code) {
       "--frames N --seed S: a seeded random subset of N of the valid frames (all when fewer; 0 = all), drawn\n"
       "from (seed, scene) -- mmdet3d's unseeded --max-images-per-scene 300 made reproducible.\n"
       "--every K: the valid frames whose .sens index is a multiple of K.\n"
-      "An existing OUT/{scene} is an error; --overwrite replaces the whole folder. Bad input writes nothing.\n"
+      "An existing OUT/{scene} is an error; --overwrite replaces the whole folder if gtforge wrote it. Bad input\n"
+      "writes nothing.\n"
       "Example:\n"
       "  gtforge scannet images /data/scannet/scans/scene0000_00 -o posed_images --frames 300 --seed 0\n"
       "  gtforge scannet images --scans-root /data/scannet/scans --split scannetv2_val.txt -o posed_images --every 20\n"
@@ -250,16 +252,17 @@ void AddScannetImagesCommand(CLI::App& scannet, int& exit_code) {
       ->excludes(seed);
   cmd->add_flag("--depth", args->depth, "also write {i:05d}.png depth (uint16, depth_shift units)");
   cmd->add_option("-j,--threads", args->threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
-  cmd->add_flag("--overwrite", args->overwrite, "replace existing scene folders");
+  cmd->add_flag("--overwrite", args->overwrite, "replace scene folders gtforge wrote");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress");
   cmd->callback([args, &exit_code] {
     const Args& a = *args;
     const std::vector<ScannetScanFolder> scans = ResolveScannetScans("scannet images", a.scans);
     const fs::path out(a.output);
-    if (!a.overwrite)
-      for (const ScannetScanFolder& s : scans)
-        if (fs::exists(out / s.scene))
-          throw std::runtime_error((out / s.scene).string() + " exists; pass --overwrite to replace the folder");
+    // Every scene is staged and moved into place only when all succeeded: bad input leaves
+    // nothing behind, --overwrite replaces only scene folders gtforge wrote.
+    std::vector<fs::path> parts;
+    for (const ScannetScanFolder& s : scans) parts.push_back(s.scene);
+    StagedParts staged(out, parts, a.overwrite);
     const int outer = std::min<int>(a.threads, static_cast<int>(scans.size()));
     const int inner = std::max(1, a.threads / outer);
 
@@ -268,33 +271,17 @@ void AddScannetImagesCommand(CLI::App& scannet, int& exit_code) {
     size_t total = 0;
     for (const ScenePlan& p : plans) total += p.chosen.size();
 
-    // Everything goes to a staging folder and is moved into place only when every scene
-    // succeeded: bad input leaves nothing behind.
-    const bool out_existed = fs::exists(out);
-    const fs::path staging = out / (".gtforge-scannet-images-staging-" + std::to_string(::getpid()));
-    try {
-      Progress progress("scannet images", static_cast<long long>(total), a.quiet);
-      std::mutex progress_mutex;
-      auto advance = [&](size_t n) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        progress.Advance(static_cast<long long>(n));
-      };
-      ParallelFor(static_cast<int>(plans.size()), outer, [&](int i) {
-        ExportScene(plans[i], a.rule, staging / plans[i].scan.scene, a.depth, inner, advance);
-      });
-      progress.Finish();
-      for (const ScenePlan& p : plans) {
-        const fs::path dst = out / p.scan.scene, old = staging / (".replaced-" + p.scan.scene);
-        if (fs::exists(dst)) fs::rename(dst, old);
-        fs::rename(staging / p.scan.scene, dst);
-      }
-      fs::remove_all(staging);
-    } catch (...) {
-      std::error_code ec;
-      fs::remove_all(staging, ec);
-      if (!out_existed) fs::remove(out, ec);  // only when empty
-      throw;
-    }
+    Progress progress("scannet images", static_cast<long long>(total), a.quiet);
+    std::mutex progress_mutex;
+    auto advance = [&](size_t n) {
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      progress.Advance(static_cast<long long>(n));
+    };
+    ParallelFor(static_cast<int>(plans.size()), outer, [&](int i) {
+      ExportScene(plans[i], a.rule, staged.path(plans[i].scan.scene), a.depth, inner, advance);
+    });
+    progress.Finish();
+    staged.Commit();
 
     uint64_t invalid = 0;
     for (const ScenePlan& p : plans) {

@@ -10,6 +10,7 @@
 
 #include "formats/atomic_file.h"
 #include "formats/image_io.h"
+#include "formats/output_folder.h"
 #include "formats/scannet_io.h"
 #include "formats/scannet_scan_writer.h"
 #include "formats/sens_io.h"
@@ -148,46 +149,25 @@ GenerationSummary RenderScannetScans(const DatasetGenerator& g, const ScannetRen
     plans.push_back(g.PlanScene(s));
     names.push_back(ScannetSceneName(o.first_scene + s));
   }
-  const fs::path scans = o.output / "scans";
-  const fs::path split = o.output / "scannetv2_train.txt", tsv_copy = o.output / "scannetv2-labels.combined.tsv";
-  if (!o.overwrite) {
-    std::vector<fs::path> targets = {split, tsv_copy};
-    for (const std::string& n : names) targets.push_back(scans / n);
-    for (const fs::path& t : targets)
-      if (fs::exists(t)) throw std::runtime_error(t.string() + " exists; pass --overwrite to replace it");
-  }
-
-  const bool out_existed = fs::exists(o.output);
-  const fs::path staging = o.output / (".gtforge-scannet-render-" + std::to_string(::getpid()));
+  const fs::path split = "scannetv2_train.txt", tsv_copy = "scannetv2-labels.combined.tsv";
+  std::vector<fs::path> parts = {split, tsv_copy};
+  for (const std::string& n : names) parts.push_back(fs::path("scans") / n);
+  StagedParts out(o.output, parts, o.overwrite);
   GenerationSummary summary;
-  try {
-    fs::remove_all(staging);
-    Progress progress("render scannet", static_cast<long long>(spec.num_scenes) * spec.frames_per_scene, o.quiet);
-    for (size_t s = 0; s < plans.size(); ++s) {
-      const size_t triangles = WriteScan(g, plans[s], names[s], staging / names[s], o.threads, progress);
-      summary.frames += static_cast<int>(plans[s].cam_from_world.size());
-      summary.annotations += static_cast<int>(plans[s].annotated.size());
-      summary.triangles = std::max(summary.triangles, triangles);
-      ++summary.scenes;
-    }
-    progress.Finish();
-    std::string list;
-    for (const std::string& n : names) list += n + "\n";
-    WriteFileAtomic(staging / split.filename(), list);
-    WriteFileAtomic(staging / tsv_copy.filename(), ReadFileBytes(o.labels_tsv));
-    fs::create_directories(scans);
-    for (const std::string& n : names) {
-      fs::remove_all(scans / n);  // only reached with --overwrite when it exists
-      fs::rename(staging / n, scans / n);
-    }
-    for (const fs::path& f : {split, tsv_copy}) fs::rename(staging / f.filename(), f);
-    fs::remove_all(staging);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(staging, ec);
-    if (!out_existed) fs::remove_all(o.output, ec);
-    throw;
+  Progress progress("render scannet", static_cast<long long>(spec.num_scenes) * spec.frames_per_scene, o.quiet);
+  for (size_t s = 0; s < plans.size(); ++s) {
+    const size_t triangles = WriteScan(g, plans[s], names[s], out.path(fs::path("scans") / names[s]), o.threads, progress);
+    summary.frames += static_cast<int>(plans[s].cam_from_world.size());
+    summary.annotations += static_cast<int>(plans[s].annotated.size());
+    summary.triangles = std::max(summary.triangles, triangles);
+    ++summary.scenes;
   }
+  progress.Finish();
+  std::string list;
+  for (const std::string& n : names) list += n + "\n";
+  WriteFileAtomic(out.path(split), list);
+  WriteFileAtomic(out.path(tsv_copy), ReadFileBytes(o.labels_tsv));
+  out.Commit();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }

@@ -44,7 +44,8 @@ std::string ScannetSceneName(int index);
 std::array<double, 16> SyntheticAxisAlignment(uint64_t seed, int scene_id);
 
 // Checks the models' labels against the tsv, plans every scene, then writes all scans into a
-// staging folder under OUT and moves them into place only when all succeeded. Throws naming the
+// staging folder under OUT and moves them into place only when all succeeded (StagedParts:
+// --overwrite replaces only scans and files gtforge wrote). Throws naming the
 // spec field or file on bad input (nothing is written then).
 GenerationSummary RenderScannetScans(const DatasetGenerator& generator, const ScannetRenderOptions& options);
 
