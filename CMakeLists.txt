@@ -36,6 +36,7 @@ find_package(CGAL REQUIRED)
 find_package(OpenEXR 3 REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
 add_subdirectory(libdata)
 add_subdirectory(formats)

@@ -1,4 +1,4 @@
-// A synthetic ArUco-board capture (seed 002's set-up, rendered): the printed board as a textured
+// A synthetic ArUco-board capture (the set-up of the ArUco-board paper, Liu et al. 2022, rendered): the printed board as a textured
 // plane, objects resting on it, a camera orbiting the static scene, sensor blur and noise. The
 // ground truth of every frame is known, so `aruco track` and `aruco label` can be checked in a
 // closed loop (tests/aruco_closed_loop_test.cc) and benchmarked (`gtforge bench aruco`).

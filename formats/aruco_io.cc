@@ -6,7 +6,7 @@
 
 #include "formats/atomic_file.h"
 #include "formats/bop_io.h"
-#include "formats/json_error.h"
+#include "formats/json_reader.h"
 
 namespace gtforge {
 

@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "formats/atomic_file.h"
-#include "formats/json_error.h"
+#include "formats/json_reader.h"
 
 namespace gtforge {
 
@@ -147,19 +147,23 @@ void WriteSceneCamera(const fs::path& path, const std::map<int, FrameCamera>& ca
             })));
 }
 
+FrameCamera ReadFrameCamera(const JsonRef& e, bool depth_scale_required) {
+  FrameCamera f;
+  f.K = ReadMat3(e["cam_K"]);
+  if (depth_scale_required) f.depth_scale = e["depth_scale"].Number();
+  else if (auto d = e.Find("depth_scale")) f.depth_scale = d->Number();
+  const auto r = e.Find("cam_R_w2c");
+  const auto t = e.Find("cam_t_w2c");
+  if (r.has_value() != t.has_value()) e.Fail("cam_R_w2c and cam_t_w2c must come together");
+  if (r) f.cam_from_world = Rigid3(ReadMat3(*r), ReadVec3(*t, 1.0 / kMmPerM));
+  return f;
+}
+
 std::map<int, FrameCamera> ReadSceneCamera(const fs::path& path) {
   const json doc = ParseJsonFile(path);
   std::map<int, FrameCamera> out;
-  ForEachId(JsonRef(doc, path.string()), "(im_id)", [&](int im_id, const JsonRef& e) {
-    FrameCamera f;
-    f.K = ReadMat3(e["cam_K"]);
-    f.depth_scale = e["depth_scale"].Number();
-    const auto r = e.Find("cam_R_w2c");
-    const auto t = e.Find("cam_t_w2c");
-    if (r.has_value() != t.has_value()) e.Fail("cam_R_w2c and cam_t_w2c must come together");
-    if (r) f.cam_from_world = Rigid3(ReadMat3(*r), ReadVec3(*t, 1.0 / kMmPerM));
-    out[im_id] = f;
-  });
+  ForEachId(JsonRef(doc, path.string()), "(im_id)",
+            [&](int im_id, const JsonRef& e) { out[im_id] = ReadFrameCamera(e, /*depth_scale_required=*/true); });
   return out;
 }
 

@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-#include "formats/json_error.h"
+#include "formats/json_reader.h"
 #include "libdata/bop.h"
 
 namespace gtforge {
@@ -34,6 +34,10 @@ BopCamera ReadCameraFields(const JsonRef& root);
 // scene_camera.json: per im_id cam_K, depth_scale and, when set, cam_R_w2c / cam_t_w2c (mm).
 void WriteSceneCamera(const std::filesystem::path& path, const std::map<int, FrameCamera>& cameras);
 std::map<int, FrameCamera> ReadSceneCamera(const std::filesystem::path& path);
+// One per-image camera entry, as BOP's scene_camera.json and SIXD's info.yml hold it: cam_K,
+// depth_scale (required when `depth_scale_required`, else 1 when absent), and cam_R_w2c with
+// cam_t_w2c (mm) together or neither.
+FrameCamera ReadFrameCamera(const JsonRef& entry, bool depth_scale_required);
 
 // scene_gt.json: per im_id a list of {cam_R_m2c, cam_t_m2c (mm), obj_id}.
 void WriteSceneGt(const std::filesystem::path& path, const std::map<int, std::vector<GtPose>>& gt);

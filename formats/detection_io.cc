@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "formats/json_error.h"
+#include "formats/json_reader.h"
 #include "formats/npy.h"
 #include "libdata/scannet_det_classes.h"
 

@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "formats/atomic_file.h"
-#include "formats/json_error.h"
+#include "formats/json_reader.h"
 
 namespace gtforge {
 

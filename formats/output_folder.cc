@@ -1,12 +1,14 @@
 #include "formats/output_folder.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <stdio.h>  // renameat2
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -45,6 +47,19 @@ bool IsStagingName(const std::string& name) {
 bool Exists(const fs::path& p) {
   std::error_code ec;
   return fs::symlink_status(p, ec).type() != fs::file_type::not_found && !ec;
+}
+
+// Removes the staging folders in `dir` named `prefix` + "{pid}-{n}" whose process is gone (a
+// killed run's leftovers); never one of a live process.
+void RemoveStaleStaging(const fs::path& dir, const std::string& prefix) {
+  std::error_code ec;
+  if (!fs::is_directory(dir.empty() ? fs::path(".") : dir, ec)) return;
+  for (const auto& e : fs::directory_iterator(dir.empty() ? fs::path(".") : dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(prefix, 0) != 0 || !e.is_directory()) continue;
+    const long pid = std::strtol(name.c_str() + prefix.size(), nullptr, 10);
+    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) fs::remove_all(e.path(), ec);
+  }
 }
 
 std::string ProcessTag() {
@@ -173,8 +188,9 @@ void CheckFolderWritable(const fs::path& target_in, bool overwrite, bool resumab
 
 StagedFolder::StagedFolder(fs::path target, Options o) : target_(Stripped(target)), resumable_(o.resumable) {
   CheckFolderWritable(target_, o.overwrite, o.resumable, o.resume);
-  staging_ = o.resumable ? PartialPath(target_)
-                         : target_.parent_path() / ("." + target_.filename().string() + kStagingTag + ProcessTag());
+  const std::string prefix = "." + target_.filename().string() + kStagingTag;
+  RemoveStaleStaging(target_.parent_path(), prefix);
+  staging_ = o.resumable ? PartialPath(target_) : target_.parent_path() / (prefix + ProcessTag());
   if (o.resumable && Exists(staging_)) {
     if (o.resume) {
       resumed_ = true;
@@ -238,6 +254,7 @@ StagedParts::StagedParts(fs::path root, std::vector<fs::path> parts, bool overwr
     fs::create_directories(root_);
     created_root_ = true;
   }
+  RemoveStaleStaging(root_, kStagingTag);
   staging_ = root_ / (kStagingTag + ProcessTag());
   fs::remove_all(staging_);
   fs::create_directories(staging_);

@@ -5,7 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "formats/json_error.h"
+#include "formats/json_reader.h"
 #include "formats/ply_reader.h"
 
 namespace gtforge {

@@ -13,6 +13,12 @@
 
 namespace gtforge {
 
+// A raw scan folder and its scene name (sceneXXXX_YY: the folder's name or a split file's line).
+struct ScannetScanFolder {
+  std::string scene;
+  std::filesystem::path folder;
+};
+
 // raw_category -> nyu40id of scannetv2-labels.combined.tsv (a later row with the same
 // raw_category wins, as csv.DictReader into a dict does in VoteNet's read_label_mapping).
 using ScannetLabelMap = std::unordered_map<std::string, int>;

@@ -9,7 +9,7 @@
 
 #include "libdata/scene_spec.h"
 
-#include "formats/json_error.h"
+#include "formats/json_reader.h"
 
 namespace gtforge {
 

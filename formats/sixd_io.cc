@@ -3,10 +3,11 @@
 #include <cerrno>
 #include <cstdlib>
 #include <stdexcept>
+#include <yaml-cpp/yaml.h>
 
 #include "formats/atomic_file.h"
 #include "formats/bop_io.h"
-#include "formats/json_error.h"
+#include "formats/json_reader.h"
 
 namespace gtforge {
 
@@ -45,237 +46,61 @@ void CheckId(int id) {
   if (id < 0) throw std::invalid_argument("SIXD ids must be >= 0, got " + std::to_string(id));
 }
 
-// ---- reading -----------------------------------------------------------------------------------
-
-struct Line {
-  int number;  // 1-based line in the file
-  int indent;
-  std::string text;  // without indentation and trailing blanks
-};
-
-class YamlParser {
- public:
-  YamlParser(std::string_view text, std::string source) : source_(std::move(source)) { Split(text); }
-
-  json Document() {
-    if (lines_.empty()) return json::object();  // an empty file is an empty map
-    if (lines_[0].indent != 0) Fail(lines_[0], "unexpected indentation");
-    size_t i = 0;
-    json doc = Block(i, 0);
-    if (i < lines_.size()) Fail(lines_[i], "unexpected indentation");
-    return doc;
+// A YAML scalar as JSON, the way PyYAML's safe loader types plain scalars in SIXD files:
+// null/~, true/false, integers, floats; everything else (and every quoted scalar) is a string.
+json YamlScalar(const YAML::Node& node) {
+  const std::string& t = node.Scalar();
+  if (node.Tag() == "!") return t;  // quoted
+  if (t == "null" || t == "~" || t.empty()) return nullptr;
+  if (t == "true") return true;
+  if (t == "false") return false;
+  const char* begin = t.c_str();
+  char* end = nullptr;
+  const bool digits_only = t.find_first_not_of("+-0123456789") == std::string::npos &&
+                           t.find_first_of("0123456789") != std::string::npos;
+  if (digits_only) {
+    errno = 0;
+    const long long v = std::strtoll(begin, &end, 10);
+    if (*end == '\0' && errno == 0) return v;
   }
-
- private:
-  [[noreturn]] void Fail(const Line& line, const std::string& what) const {
-    throw std::runtime_error(source_ + ":" + std::to_string(line.number) + ": " + what);
+  if (t.find_first_not_of("+-0123456789.eE") == std::string::npos) {
+    errno = 0;
+    const double v = std::strtod(begin, &end);
+    if (*end == '\0' && end != begin && errno == 0) return v;
   }
+  return t;
+}
 
-  // Splits into lines, dropping blanks, comments and document markers, and joins a flow
-  // collection that spans lines into one.
-  void Split(std::string_view text) {
-    int number = 0;
-    size_t pos = 0;
-    while (pos <= text.size()) {
-      size_t end = text.find('\n', pos);
-      if (end == std::string_view::npos) end = text.size();
-      std::string raw(text.substr(pos, end - pos));
-      pos = end + 1;
-      ++number;
-      while (!raw.empty() && (raw.back() == '\r' || raw.back() == ' ' || raw.back() == '\t')) raw.pop_back();
-      size_t indent = 0;
-      while (indent < raw.size() && raw[indent] == ' ') ++indent;
-      if (indent < raw.size() && raw[indent] == '\t') {
-        Fail({number, 0, ""}, "tab in indentation");
-      }
-      std::string body = raw.substr(indent);
-      if (body.empty() || body[0] == '#' || body == "---" || body == "...") continue;
-      if (!lines_.empty() && open_ > 0) {
-        lines_.back().text += " " + body;
-      } else {
-        lines_.push_back({number, static_cast<int>(indent), body});
-      }
-      for (char c : body) {
-        if (c == '[' || c == '{') ++open_;
-        if (c == ']' || c == '}') --open_;
-      }
-      if (open_ < 0) Fail(lines_.back(), "unbalanced ] or }");
+// "<source>:<line>: <what>" (1-based line, as the YAML parser reports it).
+[[noreturn]] void YamlFail(const std::string& source, const YAML::Mark& mark, const std::string& what) {
+  throw std::runtime_error(source + ":" + std::to_string(mark.line + 1) + ": " + what);
+}
+
+json YamlToJson(const YAML::Node& node, const std::string& source) {
+  switch (node.Type()) {
+    case YAML::NodeType::Null:
+    case YAML::NodeType::Undefined:
+      return nullptr;
+    case YAML::NodeType::Scalar:
+      return YamlScalar(node);
+    case YAML::NodeType::Sequence: {
+      json a = json::array();
+      for (const YAML::Node& e : node) a.push_back(YamlToJson(e, source));
+      return a;
     }
-    if (open_ > 0) Fail(lines_.back(), "unclosed [ or { at end of file");
-  }
-
-  static bool IsSeqItem(const std::string& t) { return t == "-" || t.rfind("- ", 0) == 0; }
-
-  // Position of the ':' ending a block-map key ("key: value" or "key:"), npos if none.
-  static size_t KeyColon(const std::string& t) {
-    if (t.empty() || t[0] == '[' || t[0] == '{' || t[0] == '"' || t[0] == '\'') return std::string::npos;
-    for (size_t i = 0; i < t.size(); ++i) {
-      if (t[i] == ':' && (i + 1 == t.size() || t[i + 1] == ' ')) return i;
-      if (t[i] == '[' || t[i] == '{' || t[i] == ',') return std::string::npos;
-    }
-    return std::string::npos;
-  }
-
-  // The block collection starting at lines_[i] with indentation `indent`.
-  json Block(size_t& i, int indent) {
-    return IsSeqItem(lines_[i].text) ? Sequence(i, indent) : Mapping(i, indent);
-  }
-
-  json Sequence(size_t& i, int indent) {
-    json seq = json::array();
-    while (i < lines_.size() && lines_[i].indent == indent && IsSeqItem(lines_[i].text)) {
-      Line& line = lines_[i];
-      const std::string rest = line.text.size() > 2 ? line.text.substr(2) : "";
-      size_t skip = 0;
-      while (skip < rest.size() && rest[skip] == ' ') ++skip;
-      const std::string item = rest.substr(skip);
-      if (item.empty()) {
-        ++i;
-        if (i >= lines_.size() || lines_[i].indent <= indent) {
-          seq.push_back(nullptr);
-        } else {
-          seq.push_back(Block(i, lines_[i].indent));
-        }
-      } else if (KeyColon(item) != std::string::npos || IsSeqItem(item)) {
-        // "- key: value" opens a map whose keys sit under "key".
-        line.indent = indent + 2 + static_cast<int>(skip);
-        line.text = item;
-        seq.push_back(Block(i, line.indent));
-      } else {
-        seq.push_back(Flow(line, item));
-        ++i;
+    case YAML::NodeType::Map: {
+      json m = json::object();
+      for (const auto& kv : node) {
+        if (!kv.first.IsScalar()) YamlFail(source, kv.first.Mark(), "map keys must be scalars");
+        const std::string key = kv.first.Scalar();
+        if (m.contains(key)) YamlFail(source, kv.first.Mark(), "duplicate key \"" + key + "\"");
+        m[key] = YamlToJson(kv.second, source);
       }
+      return m;
     }
-    if (i < lines_.size() && lines_[i].indent > indent) Fail(lines_[i], "unexpected indentation");
-    return seq;
   }
-
-  json Mapping(size_t& i, int indent) {
-    json map = json::object();
-    while (i < lines_.size() && lines_[i].indent == indent && !IsSeqItem(lines_[i].text)) {
-      const Line& line = lines_[i];
-      const size_t colon = KeyColon(line.text);
-      if (colon == std::string::npos) {
-        if (indent == 0 && i == 0 && (line.text[0] == '{' || line.text[0] == '[')) {
-          ++i;
-          if (i < lines_.size()) Fail(lines_[i], "content after a top-level flow collection");
-          return Flow(line, line.text);  // a whole-document flow map such as camera.yml
-        }
-        Fail(line, "expected \"key: value\", got \"" + line.text + "\"");
-      }
-      std::string key = line.text.substr(0, colon);
-      while (!key.empty() && key.back() == ' ') key.pop_back();
-      if (map.contains(key)) Fail(line, "duplicate key \"" + key + "\"");
-      std::string rest = line.text.substr(colon + 1);
-      rest.erase(0, rest.find_first_not_of(' ') == std::string::npos ? rest.size() : rest.find_first_not_of(' '));
-      ++i;
-      if (!rest.empty()) {
-        map[key] = Flow(line, rest);
-      } else if (i < lines_.size() && (lines_[i].indent > indent ||
-                                        (lines_[i].indent == indent && IsSeqItem(lines_[i].text)))) {
-        map[key] = Block(i, lines_[i].indent);
-      } else {
-        map[key] = nullptr;
-      }
-    }
-    if (i < lines_.size() && lines_[i].indent > indent) Fail(lines_[i], "unexpected indentation");
-    return map;
-  }
-
-  // A flow value (scalar, [..] or {..}) filling all of `text`.
-  json Flow(const Line& line, const std::string& text) {
-    size_t pos = 0;
-    json v = FlowValue(line, text, pos, false);
-    SkipSpaces(text, pos);
-    if (pos != text.size()) Fail(line, "unexpected \"" + text.substr(pos) + "\"");
-    return v;
-  }
-
-  static void SkipSpaces(const std::string& s, size_t& pos) {
-    while (pos < s.size() && s[pos] == ' ') ++pos;
-  }
-
-  json FlowValue(const Line& line, const std::string& s, size_t& pos, bool in_flow) {
-    SkipSpaces(s, pos);
-    if (pos >= s.size()) Fail(line, "missing value");
-    if (s[pos] == '[') {
-      ++pos;
-      json list = json::array();
-      SkipSpaces(s, pos);
-      if (pos < s.size() && s[pos] == ']') return ++pos, list;
-      while (true) {
-        list.push_back(FlowValue(line, s, pos, true));
-        SkipSpaces(s, pos);
-        if (pos < s.size() && s[pos] == ',') { ++pos; continue; }
-        if (pos < s.size() && s[pos] == ']') return ++pos, list;
-        Fail(line, "expected ',' or ']' in a flow list");
-      }
-    }
-    if (s[pos] == '{') {
-      ++pos;
-      json map = json::object();
-      SkipSpaces(s, pos);
-      if (pos < s.size() && s[pos] == '}') return ++pos, map;
-      while (true) {
-        SkipSpaces(s, pos);
-        const size_t start = pos;
-        while (pos < s.size() && s[pos] != ':' && s[pos] != ',' && s[pos] != '}') ++pos;
-        if (pos >= s.size() || s[pos] != ':') Fail(line, "expected \"key: value\" in a flow map");
-        std::string key = s.substr(start, pos - start);
-        while (!key.empty() && key.back() == ' ') key.pop_back();
-        if (key.empty()) Fail(line, "empty key in a flow map");
-        if (map.contains(key)) Fail(line, "duplicate key \"" + key + "\"");
-        ++pos;
-        map[key] = FlowValue(line, s, pos, true);
-        SkipSpaces(s, pos);
-        if (pos < s.size() && s[pos] == ',') { ++pos; continue; }
-        if (pos < s.size() && s[pos] == '}') return ++pos, map;
-        Fail(line, "expected ',' or '}' in a flow map");
-      }
-    }
-    if (s[pos] == '"' || s[pos] == '\'') {
-      const char quote = s[pos++];
-      std::string out;
-      while (pos < s.size() && s[pos] != quote) {
-        if (quote == '"' && s[pos] == '\\' && pos + 1 < s.size()) ++pos;
-        out += s[pos++];
-      }
-      if (pos >= s.size()) Fail(line, "unterminated quoted string");
-      ++pos;
-      return out;
-    }
-    const size_t start = pos;
-    while (pos < s.size() && !(in_flow && (s[pos] == ',' || s[pos] == ']' || s[pos] == '}'))) ++pos;
-    std::string plain = s.substr(start, pos - start);
-    while (!plain.empty() && plain.back() == ' ') plain.pop_back();
-    return Scalar(plain);
-  }
-
-  static json Scalar(const std::string& t) {
-    if (t == "null" || t == "~") return nullptr;
-    if (t == "true") return true;
-    if (t == "false") return false;
-    const char* begin = t.c_str();
-    char* end = nullptr;
-    const bool digits_only = !t.empty() && t.find_first_not_of("+-0123456789") == std::string::npos &&
-                             t.find_first_of("0123456789") != std::string::npos;
-    if (digits_only) {
-      errno = 0;
-      const long long v = std::strtoll(begin, &end, 10);
-      if (*end == '\0' && errno == 0) return v;
-    }
-    if (!t.empty() && t.find_first_not_of("+-0123456789.eE") == std::string::npos) {
-      errno = 0;
-      const double v = std::strtod(begin, &end);
-      if (*end == '\0' && end != begin && errno == 0) return v;
-    }
-    return t;
-  }
-
-  std::string source_;
-  std::vector<Line> lines_;
-  int open_ = 0;
-};
+  return nullptr;
+}
 
 json ParseYamlFile(const fs::path& path) {
   if (!fs::exists(path)) throw std::runtime_error(path.string() + ": file not found");
@@ -301,7 +126,14 @@ std::string SixdYamlFloat(double v) {
 }
 
 json ParseSixdYaml(std::string_view text, const std::string& source) {
-  return YamlParser(text, source).Document();
+  YAML::Node doc;
+  try {
+    doc = YAML::Load(std::string(text));
+  } catch (const YAML::Exception& e) {
+    YamlFail(source, e.mark, e.msg);
+  }
+  if (doc.IsNull()) return json::object();  // an empty document is an empty map
+  return YamlToJson(doc, source);
 }
 
 // ---- camera.yml --------------------------------------------------------------------------------
@@ -367,16 +199,8 @@ void WriteSixdInfo(const fs::path& path, const std::map<int, FrameCamera>& camer
 std::map<int, FrameCamera> ReadSixdInfo(const fs::path& path) {
   const json doc = ParseYamlFile(path);
   std::map<int, FrameCamera> out;
-  ForEachId(doc, path, "(im_id)", [&](int im_id, const JsonRef& e) {
-    FrameCamera f;
-    f.K = ReadMat3(e["cam_K"]);
-    if (auto d = e.Find("depth_scale")) f.depth_scale = d->Number();
-    const auto r = e.Find("cam_R_w2c");
-    const auto t = e.Find("cam_t_w2c");
-    if (r.has_value() != t.has_value()) e.Fail("cam_R_w2c and cam_t_w2c must come together");
-    if (r) f.cam_from_world = Rigid3(ReadMat3(*r), ReadVec3(*t, 1.0 / kMmPerM));
-    out[im_id] = f;
-  });
+  ForEachId(doc, path, "(im_id)",
+            [&](int im_id, const JsonRef& e) { out[im_id] = ReadFrameCamera(e, /*depth_scale_required=*/false); });
   return out;
 }
 

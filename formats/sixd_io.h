@@ -3,8 +3,9 @@
 // lists of numbers in flow style (`cam_K: [572.41, 0.0, ...]`), nested maps in block style.
 // Numbers are written as the shortest text that reads back exactly (sixd_toolkit's own writer
 // used "%.8f"; any YAML reader accepts both); floats always carry a "." so PyYAML reads floats.
-// Memory holds metres, the files millimetres. Readers accept exactly the YAML subset below (no
-// YAML library): block maps and "- " lists by indentation, flow [..] / {..}, plain scalars.
+// Memory holds metres, the files millimetres. Readers parse any YAML with yaml-cpp; the writers
+// stay hand-made so the files keep sixd_toolkit's layout byte for byte (yaml-cpp's emitter has
+// its own spacing and float format).
 #pragma once
 
 #include <array>
@@ -48,8 +49,9 @@ void WriteSixdGt(const std::filesystem::path& path, const std::map<int, std::vec
                  const std::map<int, std::vector<GtInfo>>& gt_info);
 SixdGt ReadSixdGt(const std::filesystem::path& path);
 
-// Parses the YAML subset into JSON (int/float/bool/null/string scalars; map keys as strings);
-// throws std::runtime_error "<source>:<line>: <what>" on anything outside it.
+// Parses YAML (yaml-cpp) into JSON: plain scalars typed as PyYAML's safe loader types them
+// (null, bool, int, float, else string), quoted scalars as strings, map keys as strings; throws
+// std::runtime_error "<source>:<line>: <what>" on a syntax error or a duplicate key.
 nlohmann::json ParseSixdYaml(std::string_view text, const std::string& source);
 
 // A number as written to SIXD YAML: shortest exact text with a "." ("1.0", "1.0e-05").

@@ -1,4 +1,4 @@
-// Conversions of fruxel volumes (DESIGN.md §3.2, seed 001 §4.1).
+// Conversions of fruxel volumes (DESIGN.md §3.2, Z-GAN, Knyaz et al. 2018, §4.1).
 //
 // Depth: the paper's P(x, y) = argmax_i[F_i(x, y) = 1] * s_z is the index of the frontmost
 // occupied slice times s_z (a depth from the near plane, quantised to the slice's front). gtforge

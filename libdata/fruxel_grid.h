@@ -1,4 +1,4 @@
-// Fruxel (frustum voxel) grids, Z-GAN convention (DESIGN.md §3.2, seed 001 §4.1).
+// Fruxel (frustum voxel) grids, Z-GAN convention (DESIGN.md §3.2, Z-GAN, Knyaz et al. 2018, §4.1).
 //
 // A fruxel grid cuts the camera frustum into W x H columns and D depth slices:
 // - XY: the image grid (camera K, width x height) downsampled by an integer factor f. Column

@@ -1,4 +1,4 @@
-// Fruxel volume <-> Cartesian voxel grid in camera space (DESIGN.md §3.2, seed 001 §4.1, eq. 1).
+// Fruxel volume <-> Cartesian voxel grid in camera space (DESIGN.md §3.2, Z-GAN, Knyaz et al., "Image-to-Voxel Model Translation with Conditional Adversarial Networks", §4.1, eq. 1).
 //
 // Voxel grid: an axis-aligned box of Nx x Ny x Nz cubic voxels of edge `size` in the camera frame
 // (OpenCV: x right, y down, z forward, metres). `origin` is the camera-frame position of the

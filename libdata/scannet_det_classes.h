@@ -1,5 +1,5 @@
 // The 18 ScanNet V2 detection classes of the VoteNet / mmdet3d protocol (DESIGN.md §3.3):
-// class index 0..17 <-> nyu40 id, VoteNet's scannet config names, and seed 000 Table 1 headers.
+// class index 0..17 <-> nyu40 id, VoteNet's scannet config names, and the column headers of ImVoxelENet's ScanNet table (its Table 1).
 #pragma once
 
 #include <string>
@@ -10,7 +10,7 @@ constexpr int kScanNetDetClassCount = 18;
 
 // VoteNet's name of class `index` ("cabinet" ... "garbagebin"); nullptr when out of range.
 const char* ScanNetDetClassName(int index);
-// The short column header of seed 000 Table 1 ("cab", "bed", ..., "ofurn").
+// The short column header of ImVoxelENet's Table 1 ("cab", "bed", ..., "ofurn").
 const char* ScanNetDetClassShortName(int index);
 // nyu40 id of class `index` (cabinet 3 ... garbagebin 39); -1 when out of range.
 int ScanNetDetClassNyu40(int index);

@@ -8,7 +8,7 @@ PACKAGES=(
   build-essential cmake pkg-config
   libeigen3-dev libembree-dev libassimp-dev libtinygltf-dev libstb-dev
   libopencv-dev libopencv-contrib-dev libopenexr-dev libcgal-dev
-  libcli11-dev nlohmann-json3-dev libgtest-dev
+  libcli11-dev nlohmann-json3-dev libgtest-dev libyaml-cpp-dev
   zlib1g-dev assimp-testmodels python3-numpy
 )
 missing=()

@@ -147,7 +147,7 @@ TEST_F(ArucoLabel, ExistingFoldersAreReplacedOnlyWhenTheyHoldADataset) {
   EXPECT_NE(r.output.find("exists and is not empty"), std::string::npos) << r.output;
   r = Label(objects, (dir_ / "notes").string(), "--overwrite");
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find("does not look like gtforge output"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("has no .gtforge-manifest.json"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(dir_ / "notes" / "todo.txt"));
   ASSERT_EQ(Label(objects, (dir_ / "bop").string()).exit_code, 0);
   EXPECT_EQ(Label(objects, (dir_ / "bop").string(), "--overwrite").exit_code, 0);

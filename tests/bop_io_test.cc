@@ -10,13 +10,15 @@
 #include <string>
 
 #include "formats/atomic_file.h"
-#include "formats/json_error.h"
+#include "formats/json_reader.h"
 #include "tests/test_util.h"
 
 namespace gtforge {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::ErrorOf;
+using testing::HasTempFiles;
 using testing::TempDir;
 
 Rigid3 RandomPose(std::mt19937& rng) {
@@ -32,25 +34,6 @@ void ExpectPoseNear(const Rigid3& a, const Rigid3& b) {
 }
 
 void WriteText(const fs::path& path, const std::string& text) { WriteFileAtomic(path, text); }
-
-// Runs `f`, expects std::runtime_error, and returns its message.
-template <typename F>
-std::string ErrorOf(F f) {
-  try {
-    f();
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no std::runtime_error thrown";
-  return "";
-}
-
-bool HasTempFiles(const fs::path& dir) {
-  for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    if (e.path().filename().string().find(".tmp") != std::string::npos) return true;
-  }
-  return false;
-}
 
 TEST(BopIo, CameraRoundTrip) {
   TempDir dir;

@@ -12,7 +12,7 @@
 #include <random>
 #include <sstream>
 
-#include "formats/json_error.h"
+#include "formats/json_reader.h"
 #include "test_util.h"
 
 namespace gtforge {

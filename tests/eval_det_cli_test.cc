@@ -7,7 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "formats/atomic_file.h"
-#include "formats/json_error.h"
+#include "formats/json_reader.h"
 #include "test_util.h"
 
 namespace gtforge {

@@ -19,25 +19,9 @@ namespace gtforge {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::ErrorOf;
+using testing::HasTempFiles;
 using testing::TempDir;
-
-template <typename F>
-std::string ErrorOf(F f) {
-  try {
-    f();
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no std::runtime_error thrown";
-  return "";
-}
-
-bool HasTempFiles(const fs::path& dir) {
-  for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    if (e.path().filename().string().find(".tmp") != std::string::npos) return true;
-  }
-  return false;
-}
 
 TEST(ImageIo, Png16RoundTripIsExact) {
   TempDir dir;

@@ -14,6 +14,7 @@ namespace gtforge {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::ErrorOf;
 using testing::Snapshot;
 using testing::TempDir;
 
@@ -29,15 +30,6 @@ void InFolder(const fs::path& dir, F f) {
     throw;
   }
   fs::current_path(before);
-}
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
 }
 
 // Everything in `dir` but the manifest.
@@ -60,12 +52,12 @@ TEST(OutputFolderPath, RefusesEmptyRootWorkingFolderAncestorsAndFiles) {
     EXPECT_NE(ErrorOf([] { CheckOutputFolderPath("sub/.."); }).find("working folder"), std::string::npos);
     EXPECT_NE(ErrorOf([&] { CheckOutputFolderPath(dir.path()); }).find("ancestors"), std::string::npos);
     EXPECT_NE(ErrorOf([] { CheckOutputFolderPath("thesis.tex"); }).find("not a folder"), std::string::npos);
-    EXPECT_EQ(ErrorOf([] { CheckOutputFolderPath("sub"); }), "");
-    EXPECT_EQ(ErrorOf([] { CheckOutputFolderPath("new/deeper/"); }), "");
+    EXPECT_NO_THROW(CheckOutputFolderPath("sub"));
+    EXPECT_NO_THROW(CheckOutputFolderPath("new/deeper/"));
     EXPECT_NE(ErrorOf([] { CheckOutputFilePath("sub"); }).find("is a folder"), std::string::npos);
     EXPECT_NE(ErrorOf([] { CheckOutputFilePath(""); }).find("empty"), std::string::npos);
     EXPECT_NE(ErrorOf([] { CheckOutputFilePath("/board.png"); }).find("filesystem root"), std::string::npos);
-    EXPECT_EQ(ErrorOf([] { CheckOutputFilePath("board.png"); }), "");
+    EXPECT_NO_THROW(CheckOutputFilePath("board.png"));
   });
   // A symbolic link to the working folder is the working folder.
   fs::create_directory_symlink(dir / "work", dir / "link");
@@ -211,7 +203,7 @@ TEST(StagedParts, AddsToASharedFolderAndReplacesOnlyItsOwnParts) {
   const auto before = Snapshot(out);
   { StagedParts s(out, {"scene2"}, false); WriteFileAtomic(s.path("scene2") / "x", "x"); }
   EXPECT_EQ(Snapshot(out), before);
-  EXPECT_EQ(ErrorOf([&] { StagedParts s(dir / "fresh", {"f.txt"}, false); }), "");
+  EXPECT_NO_THROW(StagedParts(dir / "fresh", {"f.txt"}, false));
   EXPECT_FALSE(fs::exists(dir / "fresh"));
 }
 
@@ -230,6 +222,20 @@ TEST(StagedFile, ReplacesOnlyAFileItWrote) {
   }
   EXPECT_EQ(ReadFileBytes(dir / "board.png"), "board v2");
   EXPECT_EQ(ReadManifest(dir.path()), (std::set<std::string>{"board.png"}));
+}
+
+TEST(StagedFolder, LeftoversOfKilledRunsAreCleanedUpThoseOfLiveOnesKept) {
+  TempDir dir;
+  const fs::path dead = dir / ".out.gtforge-staging-999999999-0", live = dir / (".out.gtforge-staging-" +
+                                                                             std::to_string(::getpid()) + "-77");
+  WriteFileAtomic(dead / "half.png", "x");
+  WriteFileAtomic(live / "half.png", "x");
+  {
+    StagedFolder s(dir / "out", {});
+    s.Commit();
+  }
+  EXPECT_FALSE(fs::exists(dead));
+  EXPECT_TRUE(fs::exists(live)) << "a running process's staging is never touched";
 }
 
 TEST(Manifest, ACorruptManifestIsAnErrorNotAPass) {

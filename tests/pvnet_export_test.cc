@@ -12,7 +12,7 @@
 #include "formats/atomic_file.h"
 #include "formats/image_io.h"
 #include "formats/mesh_io.h"
-#include "formats/pvnet_export.h"
+#include "tools/pipelines/pvnet_export.h"
 #include "tests/test_util.h"
 
 namespace gtforge {
@@ -103,7 +103,8 @@ TEST(PvnetExport, EndToEndOnARenderedScene) {
   EXPECT_EQ(testing::CountFiles(out / "rgb"), static_cast<int>(expected.size()));
   EXPECT_EQ(testing::CountFiles(out / "mask"), static_cast<int>(expected.size()));
   EXPECT_EQ(testing::CountFiles(out / "pose"), static_cast<int>(expected.size()));
-  EXPECT_FALSE(fs::exists(dir / ".pvnet.gtforge-partial"));
+  for (const auto& e : fs::directory_iterator(dir.path()))
+    EXPECT_EQ(e.path().filename().string().find(".gtforge-staging"), std::string::npos) << e.path();
 
   // camera.txt equals cam_K.
   const json cams = ReadJson(scene / "scene_camera.json");

@@ -12,7 +12,7 @@
 #include "formats/scene_spec_json.h"
 #include "formats/sixd_io.h"
 #include "tests/test_util.h"
-#include "tools/dataset_generator.h"
+#include "tools/pipelines/dataset_generator.h"
 
 namespace gtforge {
 namespace {
@@ -21,24 +21,10 @@ namespace fs = std::filesystem;
 using testing::CountFiles;
 using testing::RunGtforge;
 using testing::Snapshot;
+using testing::SmallSpec;
 using testing::TempDir;
 
 // A small, fast spec on the demo models: 2 scenes x 3 frames at 128x96.
-nlohmann::json SmallSpec() {
-  const std::string models = (testing::SourceDir() / "samples" / "models").string();
-  return nlohmann::json::parse(R"({
-    "seed": 11, "scenes": 2, "frames_per_scene": 3,
-    "camera": {"K": [150, 0, 63.5, 0, 150, 47.5, 0, 0, 1], "width": 128, "height": 96},
-    "models": [{"obj_id": 1, "path": ")" + models + R"(/torus.ply"},
-               {"obj_id": 2, "path": ")" + models + R"(/box.obj"},
-               {"obj_id": 3, "path": ")" + models + R"(/sphere.ply"}],
-    "distractors": [{"path": ")" + models + R"(/cone.ply"}],
-    "placement": {"count": 4, "num_distractors": 1, "area": [0.35, 0.35]},
-    "cameras": {"type": "hemisphere", "distance": [0.45, 0.7], "elevation_deg": [25, 70]},
-    "lights": [{"position": [0.4, -0.3, 1.5], "intensity": 0.8}]
-  })");
-}
-
 fs::path WriteSpec(const TempDir& dir, const nlohmann::json& spec, const std::string& name = "spec.json") {
   const fs::path p = dir / name;
   WriteFileAtomic(p, spec.dump(2));
@@ -115,6 +101,7 @@ TEST(RenderDataset, WritesBopLayoutThatReadsBackWithoutLoss) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("6 frame(s)"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out / ".gtforge_partial"));
+  EXPECT_FALSE(fs::exists(dir / ".ds.gtforge-partial")) << "the staging folder became the dataset";
   const BopCamera cam = ReadBopCamera(out / "camera.json");
   EXPECT_EQ(cam.camera.width, 128);
   EXPECT_DOUBLE_EQ(cam.camera.fx, 150);

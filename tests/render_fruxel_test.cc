@@ -14,29 +14,17 @@ namespace {
 namespace fs = std::filesystem;
 using testing::CountFiles;
 using testing::RunGtforge;
+using testing::Q;
 using testing::TempDir;
 
-// tests/render_dataset_test.cc's SmallSpec, 1 scene x 2 frames at 128 x 96.
-std::string SmallSpec() {
-  const std::string models = (testing::SourceDir() / "samples" / "models").string();
-  return R"({
-    "seed": 11, "scenes": 1, "frames_per_scene": 2,
-    "camera": {"K": [150, 0, 63.5, 0, 150, 47.5, 0, 0, 1], "width": 128, "height": 96},
-    "models": [{"obj_id": 1, "path": ")" + models + R"(/torus.ply"},
-               {"obj_id": 2, "path": ")" + models + R"(/box.obj"},
-               {"obj_id": 3, "path": ")" + models + R"(/sphere.ply"}],
-    "distractors": [{"path": ")" + models + R"(/cone.ply"}],
-    "placement": {"count": 4, "num_distractors": 1, "area": [0.35, 0.35]},
-    "cameras": {"type": "hemisphere", "distance": [0.45, 0.7], "elevation_deg": [25, 70]},
-    "lights": [{"position": [0.4, -0.3, 1.5], "intensity": 0.8}]
-  })";
+// testing::SmallSpec, 1 scene x 2 frames.
+void WriteOneSceneSpec(const TempDir& dir) {
+  WriteOneSceneSpec(dir);
 }
-
-using testing::Q;
 
 TEST(RenderFruxel, WritesTheFruxelPassAndMatchesGtforgeFruxel) {
   TempDir dir;
-  WriteFileAtomic(dir / "spec.json", SmallSpec());
+  WriteOneSceneSpec(dir);
   const std::string fruxel_args = "--near 0.1 --far 1.2 --slices 48 --downsample 4 --labels instance";
   std::string render_args;
   for (const std::string a : {"near 0.1", "far 1.2", "slices 48", "downsample 4", "labels instance"}) render_args += " --fruxel-" + a;
@@ -67,7 +55,7 @@ TEST(RenderFruxel, WritesTheFruxelPassAndMatchesGtforgeFruxel) {
 
 TEST(RenderFruxel, BadFruxelParametersWriteNothing) {
   TempDir dir;
-  WriteFileAtomic(dir / "spec.json", SmallSpec());
+  WriteOneSceneSpec(dir);
   struct Case {
     std::string args, expect;
   };

@@ -243,11 +243,19 @@ TEST(ScannetImages, SplitFileNoAxisAlignmentAndOverwrite) {
 
   r = RunGtforge(base);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find("scene0001_00 exists; pass --overwrite"), std::string::npos) << r.output;
-  WriteFileAtomic(dir / "out" / "scene0001_00" / "stale.txt", "x");
+  EXPECT_NE(r.output.find("scene0001_00: exists (pass --overwrite"), std::string::npos) << r.output;
+  // A file the user put into a scene folder blocks its replacement; the folder stays as it was.
+  WriteFileAtomic(dir / "out" / "scene0001_00" / "notes.txt", "x");
+  r = RunGtforge(base + " --overwrite --frames 2");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("scene0001_00/notes.txt is not in"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "out" / "scene0001_00" / "notes.txt"));
+  fs::remove(dir / "out" / "scene0001_00" / "notes.txt");
+  // Without it, --overwrite replaces the whole folder: frames of the old run that the new one
+  // does not choose are gone.
   r = RunGtforge(base + " --overwrite --frames 2");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_FALSE(fs::exists(dir / "out" / "scene0001_00" / "stale.txt"));
+  EXPECT_EQ(testing::CountFiles(dir / "out" / "scene0001_00"), 2 * 2 + 2) << "2 x (jpg, txt), intrinsic, index";
   EXPECT_EQ(testing::CountFiles(dir / "out"), 2 * (2 * 2 + 2));
 }
 

@@ -215,10 +215,10 @@ TEST(ScannetRender, BadInputWritesNothing) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   r = RunGtforge("render " + Q(dir / "ok.json") + " -o " + Q(dir / "o") + " --layout scannet -q --first-scene 7");
   EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find("exists; pass --overwrite"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("exists (pass --overwrite"), std::string::npos) << r.output;
   r = RunGtforge("render " + Q(dir / "ok.json") + " -o " + Q(dir / "o") + " --layout scannet -q --first-scene 7 --overwrite");
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(testing::CountFiles(dir / "o"), 7);  // 5 scan files, the split and the tsv
+  EXPECT_EQ(testing::CountFiles(dir / "o"), 8);  // 5 scan files, the split, the tsv, the manifest
 }
 
 TEST(ScannetRender, CommittedSampleScanHasTheKnownBoxesAndIsReproducible) {

@@ -64,6 +64,27 @@ std::filesystem::path SourceDir() { return GTFORGE_SOURCE_DIR; }
 std::filesystem::path GtforgeBinary() { return GTFORGE_BINARY; }
 std::filesystem::path AssimpModelsDir() { return ASSIMP_TESTMODELS_DIR; }
 
+bool HasTempFiles(const std::filesystem::path& dir) {
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir))
+    if (e.path().filename().string().find(".tmp") != std::string::npos) return true;
+  return false;
+}
+
+nlohmann::json SmallSpec() {
+  const std::string models = (SourceDir() / "samples" / "models").string();
+  return nlohmann::json::parse(R"({
+    "seed": 11, "scenes": 2, "frames_per_scene": 3,
+    "camera": {"K": [150, 0, 63.5, 0, 150, 47.5, 0, 0, 1], "width": 128, "height": 96},
+    "models": [{"obj_id": 1, "path": ")" + models + R"(/torus.ply"},
+               {"obj_id": 2, "path": ")" + models + R"(/box.obj"},
+               {"obj_id": 3, "path": ")" + models + R"(/sphere.ply"}],
+    "distractors": [{"path": ")" + models + R"(/cone.ply"}],
+    "placement": {"count": 4, "num_distractors": 1, "area": [0.35, 0.35]},
+    "cameras": {"type": "hemisphere", "distance": [0.45, 0.7], "elevation_deg": [25, 70]},
+    "lights": [{"position": [0.4, -0.3, 1.5], "intensity": 0.8}]
+  })");
+}
+
 int CountFiles(const std::filesystem::path& dir) {
   if (!std::filesystem::exists(dir)) return 0;
   int n = 0;

@@ -3,7 +3,9 @@
 
 #include <cstring>
 #include <filesystem>
+#include <gtest/gtest.h>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -46,6 +48,25 @@ std::map<std::string, std::string> Snapshot(const std::filesystem::path& root);
 std::filesystem::path SourceDir();        // the repository root
 std::filesystem::path GtforgeBinary();    // the built gtforge binary
 std::filesystem::path AssimpModelsDir();  // Debian's assimp-testmodels
+
+// Runs `f`, expects it to throw, and returns the message (a test failure when nothing is thrown).
+template <typename F>
+std::string ErrorOf(F f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "nothing was thrown";
+  return "";
+}
+
+// Whether a temporary file of an atomic write (".name.tmpPID_N") was left below `dir`.
+bool HasTempFiles(const std::filesystem::path& dir);
+
+// A small BOP scene spec on the sample models: 128x96, 2 scenes x 3 frames, the three demo
+// objects, a distractor, one light (edit fields for a variant).
+nlohmann::json SmallSpec();
 
 // Number of regular files below `dir` (recursively); 0 when it does not exist.
 int CountFiles(const std::filesystem::path& dir);

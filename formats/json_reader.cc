@@ -1,0 +1,244 @@
+#include "formats/json_reader.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "formats/atomic_file.h"
+
+namespace gtforge {
+
+namespace {
+
+bool IsIdentifier(const std::string& key) {
+  if (key.empty() || std::isdigit(static_cast<unsigned char>(key[0]))) return false;
+  for (char c : key) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') return false;
+  }
+  return true;
+}
+
+// Appends a member key to a path: `cam_K`, `.cam_K`, `"3"`, `["3"]`.
+std::string JoinKey(const std::string& path, const std::string& key) {
+  if (IsIdentifier(key)) return path.empty() ? key : path + "." + key;
+  const std::string quoted = nlohmann::json(key).dump();
+  return path.empty() ? quoted : path + "[" + quoted + "]";
+}
+
+// Line and column (1-based) of byte offset `byte` in `text`.
+std::pair<size_t, size_t> LineColumn(std::string_view text, size_t byte) {
+  size_t line = 1, col = 1;
+  for (size_t i = 0; i < byte && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      col = 1;
+    } else {
+      ++col;
+    }
+  }
+  return {line, col};
+}
+
+}  // namespace
+
+nlohmann::json ParseJsonText(std::string_view text, const std::string& source) {
+  try {
+    return nlohmann::json::parse(text.begin(), text.end());
+  } catch (const nlohmann::json::parse_error& e) {
+    // e.byte is the 1-based index of the offending character.
+    const size_t byte = e.byte > 0 ? e.byte - 1 : 0;
+    const auto [line, col] = LineColumn(text, byte);
+    std::string what = e.what();
+    const size_t colon = what.find(": ");  // drop nlohmann's "[json.exception.parse_error.101] ..."
+    if (what.rfind("[json.exception", 0) == 0 && colon != std::string::npos) what = what.substr(colon + 2);
+    throw std::runtime_error(source + ": JSON syntax error at line " + std::to_string(line) +
+                             ", column " + std::to_string(col) + " (byte " + std::to_string(byte) +
+                             "): " + what);
+  }
+}
+
+nlohmann::json ParseJsonFile(const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path)) throw std::runtime_error(path.string() + ": file not found");
+  return ParseJsonText(ReadFileBytes(path), path.string());
+}
+
+std::string JsonRef::Where() const { return path_.empty() ? source_ : source_ + ": " + path_; }
+
+void JsonRef::Fail(const std::string& message) const {
+  throw std::runtime_error(Where() + ": " + message);
+}
+
+std::string JsonRef::TypeName() const {
+  const nlohmann::json& v = *value_;
+  if (v.is_number_float()) return "a float";
+  if (v.is_number_integer()) return "an integer";
+  if (v.is_string()) return "a string " + v.dump();
+  if (v.is_array()) return "an array of " + std::to_string(v.size());
+  if (v.is_object()) return "an object";
+  if (v.is_boolean()) return "a boolean";
+  if (v.is_null()) return "null";
+  return v.type_name();
+}
+
+void JsonRef::ExpectObject() const {
+  if (!value_->is_object()) Fail("expected an object, got " + TypeName());
+}
+
+JsonRef JsonRef::operator[](const std::string& key) const {
+  std::optional<JsonRef> member = Find(key);
+  if (!member) Fail("missing field \"" + key + "\"");
+  return *member;
+}
+
+std::optional<JsonRef> JsonRef::Find(const std::string& key) const {
+  ExpectObject();
+  auto it = value_->find(key);
+  if (it == value_->end()) return std::nullopt;
+  return JsonRef(*it, source_, JoinKey(path_, key));
+}
+
+JsonRef JsonRef::operator[](size_t i) const {
+  const size_t n = ArraySize();
+  if (i >= n) Fail("index " + std::to_string(i) + " out of range (size " + std::to_string(n) + ")");
+  return JsonRef((*value_)[i], source_, path_ + "[" + std::to_string(i) + "]");
+}
+
+size_t JsonRef::ArraySize() const {
+  if (!value_->is_array()) Fail("expected an array, got " + TypeName());
+  return value_->size();
+}
+
+std::vector<std::pair<std::string, JsonRef>> JsonRef::Items() const {
+  ExpectObject();
+  std::vector<std::pair<std::string, JsonRef>> items;
+  for (auto it = value_->begin(); it != value_->end(); ++it) {
+    items.emplace_back(it.key(), JsonRef(it.value(), source_, JoinKey(path_, it.key())));
+  }
+  return items;
+}
+
+double JsonRef::Number() const {
+  if (!value_->is_number()) Fail("expected a number, got " + TypeName());
+  return value_->get<double>();
+}
+
+int JsonRef::Int() const {
+  if (value_->is_number_unsigned()) {
+    const auto u = value_->get<uint64_t>();
+    if (u > static_cast<uint64_t>(std::numeric_limits<int>::max())) Fail("integer out of range");
+    return static_cast<int>(u);
+  }
+  if (!value_->is_number_integer()) Fail("expected an integer, got " + TypeName());
+  const auto i = value_->get<int64_t>();
+  if (i < std::numeric_limits<int>::min() || i > std::numeric_limits<int>::max()) {
+    Fail("integer out of range");
+  }
+  return static_cast<int>(i);
+}
+
+bool JsonRef::Bool() const {
+  if (!value_->is_boolean()) Fail("expected a boolean, got " + TypeName());
+  return value_->get<bool>();
+}
+
+std::string JsonRef::String() const {
+  if (!value_->is_string()) Fail("expected a string, got " + TypeName());
+  return value_->get<std::string>();
+}
+
+std::vector<double> JsonRef::Numbers(size_t n) const {
+  const std::string expect = "expected " + std::to_string(n) + " numbers";
+  if (!value_->is_array()) Fail(expect + ", got " + TypeName());
+  if (value_->size() != n) Fail(expect + ", got " + std::to_string(value_->size()));
+  std::vector<double> out;
+  out.reserve(n);
+  for (size_t i = 0; i < n; ++i) out.push_back((*this)[i].Number());
+  return out;
+}
+
+std::vector<int> JsonRef::Ints(size_t n) const {
+  const std::string expect = "expected " + std::to_string(n) + " integers";
+  if (!value_->is_array()) Fail(expect + ", got " + TypeName());
+  if (value_->size() != n) Fail(expect + ", got " + std::to_string(value_->size()));
+  std::vector<int> out;
+  out.reserve(n);
+  for (size_t i = 0; i < n; ++i) out.push_back((*this)[i].Int());
+  return out;
+}
+
+int ParseIdKey(const JsonRef& object, const std::string& key, const char* what) {
+  bool ok = !key.empty() && key.size() <= 9;
+  for (char c : key) ok = ok && std::isdigit(static_cast<unsigned char>(c));
+  if (!ok) {
+    object.Fail("key " + nlohmann::json(key).dump() + ": expected a non-negative integer " + what);
+  }
+  return std::stoi(key);
+}
+
+std::string FormatDouble(double v) {
+  if (!std::isfinite(v)) throw std::invalid_argument("cannot write a non-finite number");
+  return nlohmann::json(v).dump();
+}
+
+Eigen::Matrix3d ReadMat3(const JsonRef& ref) {
+  const std::vector<double> v = ref.Numbers(9);
+  Eigen::Matrix3d m;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m(r, c) = v[r * 3 + c];
+  return m;
+}
+
+Eigen::Vector3d ReadVec3(const JsonRef& ref, double scale) {
+  const std::vector<double> v = ref.Numbers(3);
+  return Eigen::Vector3d(v[0], v[1], v[2]) * scale;
+}
+
+int EditDistance(const std::string& a, const std::string& b) {
+  std::vector<int> prev(b.size() + 1), cur(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) prev[j] = static_cast<int>(j);
+  for (size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = static_cast<int>(i);
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
+                        std::tolower(static_cast<unsigned char>(b[j - 1]));
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (same ? 0 : 1)});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string UnknownKeyMessage(const std::string& key, const std::vector<std::string>& allowed) {
+  std::string best;
+  int best_d = 1 << 30;
+  for (const auto& a : allowed) {
+    const int d = EditDistance(key, a);
+    if (d < best_d) best_d = d, best = a;
+  }
+  if (!best.empty() && (best_d <= 2 || 2 * best_d <= static_cast<int>(key.size())))
+    return "unknown key (did you mean \"" + best + "\"?)";
+  std::string list;
+  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+  return "unknown key (valid keys: " + list + ")";
+}
+
+void JsonRef::ExpectKeys(const std::vector<std::string>& allowed) const {
+  ExpectObject();
+  for (const auto& [key, child] : Items())
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) child.Fail(UnknownKeyMessage(key, allowed));
+}
+
+nlohmann::json Mat3Json(const Eigen::Matrix3d& m) {
+  nlohmann::json a = nlohmann::json::array();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) a.push_back(m(r, c));
+  return a;
+}
+
+nlohmann::json Vec3Json(const Eigen::Vector3d& v, double scale) {
+  return nlohmann::json::array({v.x() * scale, v.y() * scale, v.z() * scale});
+}
+
+}  // namespace gtforge

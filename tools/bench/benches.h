@@ -1,0 +1,34 @@
+// `gtforge bench NAME`: one measurement per capability, each printing its figures beside a
+// reference measured in the same run, as a ratio; medians of repeats. One file per benchmark,
+// one registry (benches.cc); each function adds its subcommand under `bench`.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace gtforge {
+
+// Adds `gtforge bench` and every benchmark below under it.
+void AddBenchCommand(CLI::App& app, int& exit_code);
+
+// render: the GT pass (depth + instance) against raw Embree primary rays on the same scene,
+// thread scaling, shaded frames, full BOP frames/s with every file written.
+void AddRenderBench(CLI::App& bench, int& exit_code);
+// fruxel: fruxel volumes/s on the sample scene (all-hits slicing, with and without writing),
+// against one Embree parity ray per cell (Open3D RaycastingScene.compute_occupancy).
+void AddFruxelBench(CLI::App& bench, int& exit_code);
+// eval-det: EvaluateDetections on a ScanNet-val-sized random problem (312 scenes x 1000
+// predictions, 18 classes), plus reading the predictions JSON.
+void AddEvalDetBench(CLI::App& bench, int& exit_code);
+// keypoints: FPS for K keypoints on a 1M-vertex mesh against a brute-force O(N*K^2) reference.
+void AddKeypointsBench(CLI::App& bench, int& exit_code);
+// boxes: per-instance boxes of a ScanNet-sized labelled cloud, per box kind, against OpenCV's
+// cv::minAreaRect for the upright rectangles.
+void AddBoxesBench(CLI::App& bench, int& exit_code);
+// scannet: scannet export and scannet images on a ScanNet-sized synthetic scan against the I/O
+// floor (reading the same bytes, zlib decode alone for depth).
+void AddScannetBench(CLI::App& bench, int& exit_code);
+// aruco: aruco track and label frames/s on the simulated capture against OpenCV's marker
+// detection alone and raw Embree rays of the same frames.
+void AddArucoBench(CLI::App& bench, int& exit_code);
+
+}  // namespace gtforge

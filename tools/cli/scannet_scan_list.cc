@@ -1,0 +1,40 @@
+#include "tools/cli/scannet_scan_list.h"
+
+#include <set>
+#include <stdexcept>
+
+#include "formats/scannet_io.h"
+
+namespace gtforge {
+
+namespace fs = std::filesystem;
+
+void AddScannetScanOptions(CLI::App* cmd, ScannetScanArgs& args) {
+  cmd->add_option("scans", args.scans, "scan folders (SCAN_DIR...)");
+  auto* root = cmd->add_option("--scans-root", args.scans_root, "folder holding the scan folders (with --split)");
+  auto* split = cmd->add_option("--split", args.split, "split file: one scene name per line (with --scans-root)");
+  root->needs(split);
+  split->needs(root);
+}
+
+std::vector<ScannetScanFolder> ResolveScannetScans(const std::string& command, const ScannetScanArgs& args) {
+  if (args.scans.empty() == args.scans_root.empty())
+    throw CLI::ValidationError(command, "give either SCAN_DIR... or --scans-root DIR --split FILE");
+  std::vector<ScannetScanFolder> out;
+  if (!args.scans_root.empty()) {
+    for (const std::string& s : ReadScannetSplit(args.split)) out.push_back({s, fs::path(args.scans_root) / s});
+    if (out.empty()) throw std::runtime_error(args.split + ": no scene names");
+  } else {
+    for (const std::string& s : args.scans) {
+      fs::path p(s);
+      if (p.filename().empty()) p = p.parent_path();
+      out.push_back({p.filename().string(), p});
+    }
+  }
+  std::set<std::string> seen;
+  for (const ScannetScanFolder& s : out)
+    if (!seen.insert(s.scene).second) throw std::runtime_error("scene " + s.scene + " is given twice");
+  return out;
+}
+
+}  // namespace gtforge

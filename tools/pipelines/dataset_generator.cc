@@ -1,0 +1,256 @@
+#include "tools/pipelines/dataset_generator.h"
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <stdexcept>
+
+#include "annotate/camera_views.h"
+#include "annotate/gt_info.h"
+#include "annotate/model_info.h"
+#include "annotate/placement.h"
+#include "formats/atomic_file.h"
+#include "formats/bop_io.h"
+#include "formats/dataset_paths.h"
+#include "formats/image_io.h"
+#include "formats/mesh_io.h"
+#include "formats/output_folder.h"
+#include "formats/ply_writer.h"
+#include "formats/sixd_io.h"
+#include "libdata/parallel.h"
+#include "libdata/random.h"
+
+namespace gtforge {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr char kPartialDir[] = ".gtforge_partial";
+constexpr uint64_t kPlacementStream = 0x91ACE, kCameraStream = 0xCA3E7A, kFrameStream = 0xF7A3E;
+
+Image8 ToRgb(const Image8& img) {
+  if (img.channels == 3) return img;
+  Image8 rgb(img.width, img.height, 3);
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x)
+      for (int k = 0; k < 3; ++k) rgb.at(x, y, k) = img.at(x, y, img.channels == 1 ? 0 : k);
+  return rgb;
+}
+
+// A fingerprint of everything that determines the output, so --resume refuses a changed job.
+std::string RunFingerprint(const SceneSpec& spec, const GeneratorOptions& o) {
+  std::string s = ReadFileBytes(spec.source);
+  s += "|layout=" + std::to_string(static_cast<int>(o.layout)) + "|rgb=" + RgbExtension(o.rgb_format);
+  uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a: the same on every build, unlike std::hash
+  for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ull;
+  return std::to_string(h);
+}
+
+}  // namespace
+
+
+DatasetGenerator::DatasetGenerator(SceneSpec spec) : spec_(std::move(spec)), library_({}) {
+  std::map<int, size_t> model_index;
+  for (size_t i = 0; i < spec_.models.size(); ++i) {
+    const ModelSpec& m = spec_.models[i];
+    if (!model_index.emplace(m.obj_id, i).second)
+      throw std::runtime_error(spec_.source + ": models: duplicate obj_id " + std::to_string(m.obj_id));
+    const TriangleMesh mesh = LoadMesh(m.path, m.scale);
+    // Explicit poses refer to the file's frame: move them onto the centred model.
+    for (ObjectPose& o : spec_.objects) {
+      if (o.obj_id == m.obj_id) o.world_from_model = o.world_from_model * CentringOffset(mesh);
+    }
+    models_.push_back(Centred(mesh));
+  }
+  for (const DistractorSpec& d : spec_.distractors) distractors_.push_back(LoadMesh(d.path, d.scale));
+  for (const std::string& path : spec_.background.images) backgrounds_.push_back(ToRgb(ReadPng8(path)));
+  std::vector<TriangleMesh> all = models_;
+  all.insert(all.end(), distractors_.begin(), distractors_.end());
+  TriangleMesh plane = MakePlane(static_cast<float>(spec_.support.size.x()),
+                                 static_cast<float>(spec_.support.size.y()));
+  plane.name = spec_.source + ": support plane";
+  plane.base_color = spec_.support.color;
+  if (!spec_.support.texture.empty()) plane.texture = ToRgb(ReadPng8(spec_.support.texture));
+  all.push_back(std::move(plane));
+  library_ = MeshLibrary(std::move(all));
+}
+
+ScenePlan DatasetGenerator::PlanScene(int scene_id) const {
+  ScenePlan plan;
+  plan.scene_id = scene_id;
+  std::vector<const TriangleMesh*> models, distractors;
+  for (const auto& m : models_) models.push_back(&m);
+  for (const auto& d : distractors_) distractors.push_back(&d);
+  Random placement_rng = Random::For({spec_.seed, static_cast<uint64_t>(scene_id), kPlacementStream});
+  const std::vector<SceneObject> objects = PlaceScene(spec_, models, distractors, placement_rng);
+  std::map<int, int> mesh_of_obj;
+  for (size_t i = 0; i < spec_.models.size(); ++i) mesh_of_obj[spec_.models[i].obj_id] = static_cast<int>(i);
+  for (const SceneObject& o : objects) {
+    const int mesh = o.obj_id > 0 ? mesh_of_obj.at(o.obj_id)
+                                  : static_cast<int>(models_.size()) + o.distractor;
+    if (o.obj_id > 0) {
+      plan.annotated.push_back(static_cast<int>(plan.instances.size()));
+      plan.obj_ids.push_back(o.obj_id);
+    }
+    plan.instances.push_back({mesh, o.world_from_model});
+  }
+  if (spec_.has_support && spec_.support.visible)
+    plan.instances.push_back({library_.size() - 1, Rigid3()});
+  Random camera_rng = Random::For({spec_.seed, static_cast<uint64_t>(scene_id), kCameraStream});
+  plan.cam_from_world = CameraViews(spec_.cameras, spec_.frames_per_scene, camera_rng);
+  return plan;
+}
+
+RenderOptions DatasetGenerator::FrameRenderOptions(int scene_id, int im_id, int threads) const {
+  RenderOptions o;
+  o.threads = threads;
+  o.rgb = true;
+  o.normals = spec_.render.normals;
+  o.supersample = spec_.render.supersample;
+  for (const LightSpec& l : spec_.lights) o.lights.push_back({l.position, l.intensity});
+  o.ambient = spec_.ambient;
+  o.background = spec_.background.color;
+  if (!backgrounds_.empty()) {
+    Random rng = Random::For({spec_.seed, static_cast<uint64_t>(scene_id),
+                              static_cast<uint64_t>(im_id), kFrameStream});
+    o.background_image = &backgrounds_[rng.Below(backgrounds_.size())];
+  }
+  return o;
+}
+
+FrameCamera DatasetGenerator::Camera(const ScenePlan& plan, int im_id) const {
+  return {spec_.camera.K(), spec_.depth_scale, plan.cam_from_world.at(im_id)};
+}
+
+std::vector<GtPose> DatasetGenerator::Poses(const ScenePlan& plan, int im_id) const {
+  std::vector<GtPose> gt;
+  for (size_t g = 0; g < plan.annotated.size(); ++g) {
+    gt.push_back({plan.obj_ids[g],
+                  plan.cam_from_world.at(im_id) * plan.instances[plan.annotated[g]].world_from_model});
+  }
+  return gt;
+}
+
+FrameBuffers DatasetGenerator::RenderImages(const ScenePlan& plan, const RayScene& scene, int im_id,
+                                            int threads) const {
+  return RenderFrame(scene, spec_.camera, plan.cam_from_world.at(im_id),
+                     FrameRenderOptions(plan.scene_id, im_id, threads));
+}
+
+RenderedFrame DatasetGenerator::Render(const ScenePlan& plan, const RayScene& scene, int im_id,
+                                       int threads) const {
+  RenderedFrame f;
+  const Rigid3& cam_from_world = plan.cam_from_world.at(im_id);
+  f.buffers = RenderImages(plan, scene, im_id, threads);
+  f.camera = Camera(plan, im_id);
+  f.gt = Poses(plan, im_id);
+  for (size_t g = 0; g < plan.annotated.size(); ++g) {
+    const int inst = plan.annotated[g];
+    Silhouette full = RenderSilhouette(scene.Only(inst), spec_.camera, cam_from_world, threads);
+    Image8 visible = VisibleMask(f.buffers.instance, inst);
+    f.gt_info.push_back(ComputeGtInfo(full, visible, f.buffers.depth));
+    f.masks.push_back(std::move(full.mask));
+    f.masks_visib.push_back(std::move(visible));
+  }
+  return f;
+}
+
+// Writes a frame's images (rgb, depth, masks and the optional extras), in parallel.
+void DatasetGenerator::WriteFrameImages(const DatasetPaths& paths, const fs::path& scene_dir, int im,
+                                        const RenderedFrame& f, const GeneratorOptions& o) const {
+  std::vector<std::function<void()>> writes;
+  writes.push_back([&] {
+    const fs::path p = paths.RgbPath(scene_dir, im, RgbExtension(o.rgb_format));
+    if (o.rgb_format == RgbFormat::kJpg) WriteJpeg(p, f.buffers.rgb, 95);
+    else WritePng(p, f.buffers.rgb, 1);
+  });
+  writes.push_back([&] { WritePng16(paths.DepthPath(scene_dir, im), QuantizeDepth(f.buffers.depth, spec_.depth_scale), 1); });
+  if (spec_.render.depth_exr)
+    writes.push_back([&] { WriteExrDepth(scene_dir / "depth_exr" / (paths.ImageStem(im) + ".exr"), f.buffers.depth); });
+  if (spec_.render.normals)
+    writes.push_back([&] { WritePng(scene_dir / "normal" / (paths.ImageStem(im) + ".png"), EncodeNormals8(f.buffers.normals), 1); });
+  for (size_t g = 0; g < f.masks.size(); ++g) {
+    const int gt_id = static_cast<int>(g);
+    writes.push_back([&, g, gt_id] { WriteMaskPng(paths.MaskPath(scene_dir, im, gt_id), f.masks[g]); });
+    writes.push_back([&, g, gt_id] { WriteMaskPng(paths.MaskVisibPath(scene_dir, im, gt_id), f.masks_visib[g]); });
+  }
+  ParallelFor(static_cast<int>(writes.size()), o.threads, [&](int i) { writes[i](); });
+}
+
+GenerationSummary DatasetGenerator::Run(const GeneratorOptions& o, ProgressReporter& reporter) const {
+  const auto start = std::chrono::steady_clock::now();
+  // Every scene is planned before anything is written, so a spec that cannot be placed fails
+  // without output.
+  std::vector<ScenePlan> plans;
+  for (int s = 0; s < spec_.num_scenes; ++s) plans.push_back(PlanScene(s));
+  // The dataset is built in a staging folder beside OUT that survives a kill (--resume
+  // continues it) and replaces OUT only when complete.
+  StagedFolder out(o.output, {o.overwrite, /*resumable=*/true, o.resume});
+  const fs::path partial = out.path() / kPartialDir;
+  const fs::path fingerprint_file = partial / "run.txt";
+  if (out.resumed() && (!fs::exists(fingerprint_file) || ReadFileBytes(fingerprint_file) != RunFingerprint(spec_, o)))
+    throw std::runtime_error(o.output.string() + ": --resume: the spec or layout changed since the interrupted run "
+                             "(its partial output is " + out.path().string() + "); use --overwrite to start again");
+  WriteFileAtomic(fingerprint_file, RunFingerprint(spec_, o));
+  const DatasetPaths paths(out.path(), o.layout);
+  GenerationSummary summary;
+  ProgressTask progress(reporter, "render", static_cast<long long>(spec_.num_scenes) * spec_.frames_per_scene);
+  std::vector<TestTarget> targets;
+  for (const ScenePlan& plan : plans) {
+    const RayScene scene(library_, plan.instances);
+    summary.triangles = std::max(summary.triangles, scene.triangle_count());
+    BopScene bop;
+    bop.scene_id = plan.scene_id;
+    const fs::path scene_dir = paths.SceneDir(spec_.split, plan.scene_id);
+    for (int im = 0; im < spec_.frames_per_scene; ++im) {
+      const fs::path record = partial / spec_.split / std::to_string(plan.scene_id) / (std::to_string(im) + ".json");
+      std::vector<GtPose> gt = Poses(plan, im);
+      std::vector<GtInfo> gt_info;
+      if (out.resumed() && fs::exists(record)) {
+        auto recorded = ReadSceneGtInfo(record);
+        gt_info = std::move(recorded.at(im));
+        ++summary.frames_resumed;
+      } else {
+        const RenderedFrame f = Render(plan, scene, im, o.threads);
+        WriteFrameImages(paths, scene_dir, im, f, o);
+        gt_info = f.gt_info;
+        WriteSceneGtInfo(record, {{im, gt_info}});  // the frame's scene_gt_info.json entry
+      }
+      std::map<int, int> visible_per_obj;
+      for (size_t g = 0; g < gt.size(); ++g) {
+        if (gt_info[g].visib_fract >= 0.1) ++visible_per_obj[gt[g].obj_id];
+      }
+      for (const auto& [obj_id, count] : visible_per_obj) targets.push_back({plan.scene_id, im, obj_id, count});
+      summary.annotations += static_cast<int>(gt.size());
+      bop.camera[im] = Camera(plan, im);
+      bop.gt[im] = std::move(gt);
+      bop.gt_info[im] = std::move(gt_info);
+      ++summary.frames;
+      progress.Advance();
+      if (o.stop_after_frames >= 0 && summary.frames - summary.frames_resumed >= o.stop_after_frames) {
+        std::fflush(nullptr);
+        std::_Exit(75);
+      }
+    }
+    WriteSceneFiles(paths, scene_dir, bop);
+    ++summary.scenes;
+  }
+  progress.Finish();
+  std::map<int, ModelInfo> infos;
+  for (size_t i = 0; i < models_.size(); ++i) {
+    const int obj_id = spec_.models[i].obj_id;
+    infos[obj_id] = ComputeModelInfo(models_[i]);
+    WritePly(paths.ModelPath(obj_id), models_[i], 1000.0);
+  }
+  WriteDatasetFiles(paths, BopCamera{spec_.camera, spec_.depth_scale}, infos, targets);
+  fs::remove_all(partial);
+  if (o.before_commit) o.before_commit(out.path());
+  out.Commit();
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace gtforge

@@ -1,0 +1,98 @@
+// `gtforge render`: a scene spec in, a complete BOP (or SIXD 2017) dataset out.
+//
+// Models are re-centred at their 3D bbox centre (BOP requires models/obj_*.ply with the origin
+// there): every pose in scene_gt refers to the centred model, and explicit poses given in the
+// spec for the file's frame are converted (world_from_centred = world_from_file * T(centre)).
+//
+// Outputs are deterministic (byte-identical for any thread count) and staged (DESIGN.md §2):
+// the dataset is built in .{OUT}.gtforge-partial/ beside OUT; each frame's images are written
+// first, then a small record of its gt_info under its .gtforge_partial/; scene JSON files are
+// (re)written when a scene completes; dataset-wide files, the removal of the records and the
+// swap into OUT end the run. --resume reopens the partial folder and skips the frames that have
+// a record.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "formats/dataset_paths.h"
+#include "libdata/bop.h"
+#include "libdata/mesh.h"
+#include "libdata/scene_spec.h"
+#include "render/ray_scene.h"
+#include "render/renderer.h"
+#include "tools/pipelines/progress.h"
+
+namespace gtforge {
+
+// How rgb/ images are stored: lossless PNG or JPEG at quality 95.
+enum class RgbFormat { kPng, kJpg };
+inline const char* RgbExtension(RgbFormat f) { return f == RgbFormat::kJpg ? "jpg" : "png"; }
+
+struct GeneratorOptions {
+  std::filesystem::path output;
+  DatasetLayout layout = DatasetLayout::kBop;
+  int threads = 1;
+  bool resume = false;     // continue an interrupted run into the same folder
+  bool overwrite = false;  // replace an existing gtforge dataset in `output`
+  RgbFormat rgb_format = RgbFormat::kPng;
+  int stop_after_frames = -1;      // testing aid: exit(75) after writing this many frames
+  // Runs on the complete dataset in its staging folder, before it replaces `output` (the
+  // render --fruxel pass): a failure there leaves the previous output untouched.
+  std::function<void(const std::filesystem::path& staged_dataset)> before_commit;
+};
+
+struct GenerationSummary {
+  int scenes = 0, frames = 0, frames_resumed = 0, annotations = 0;
+  size_t triangles = 0;  // in the largest scene, support plane included
+  double seconds = 0;
+};
+
+// One scene drawn from the spec: its objects and its cameras.
+struct ScenePlan {
+  int scene_id = 0;
+  std::vector<MeshInstance> instances;  // all objects, distractors, then the support plane
+  std::vector<int> annotated;           // instance index of each scene_gt entry (gt_id order)
+  std::vector<int> obj_ids;             // obj_id of each scene_gt entry
+  std::vector<Rigid3> cam_from_world;   // per frame (im_id = index)
+};
+
+struct RenderedFrame {
+  FrameBuffers buffers;
+  FrameCamera camera;
+  std::vector<GtPose> gt;
+  std::vector<GtInfo> gt_info;
+  std::vector<Image8> masks, masks_visib;  // 0/1, one per gt entry
+};
+
+class DatasetGenerator {
+ public:
+  // Loads and checks every input (meshes, textures, background images); throws on bad input.
+  explicit DatasetGenerator(SceneSpec spec);
+  const SceneSpec& spec() const { return spec_; }
+  const MeshLibrary& library() const { return library_; }
+  // Deterministic in (seed, scene_id).
+  ScenePlan PlanScene(int scene_id) const;
+  RenderedFrame Render(const ScenePlan& plan, const RayScene& scene, int im_id, int threads) const;
+  // Only the frame's images (depth, instance, RGB and the spec's extras): no masks, no gt_info.
+  FrameBuffers RenderImages(const ScenePlan& plan, const RayScene& scene, int im_id, int threads) const;
+  // The whole job.
+  GenerationSummary Run(const GeneratorOptions& options, ProgressReporter& progress = SilentProgress()) const;
+  // scene_camera and scene_gt entries of a frame (no rendering needed).
+  FrameCamera Camera(const ScenePlan& plan, int im_id) const;
+  std::vector<GtPose> Poses(const ScenePlan& plan, int im_id) const;
+
+ private:
+  RenderOptions FrameRenderOptions(int scene_id, int im_id, int threads) const;
+  void WriteFrameImages(const DatasetPaths& paths, const std::filesystem::path& scene_dir, int im_id,
+                        const RenderedFrame& frame, const GeneratorOptions& options) const;
+  SceneSpec spec_;
+  std::vector<TriangleMesh> models_;       // centred, parallel to spec_.models
+  std::vector<TriangleMesh> distractors_;  // parallel to spec_.distractors
+  std::vector<Image8> backgrounds_;
+  MeshLibrary library_;                    // models, distractors, support plane
+};
+
+}  // namespace gtforge
