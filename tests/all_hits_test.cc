@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <map>
 #include <limits>
 
 #include "libdata/mesh.h"
@@ -51,10 +52,13 @@ struct CubeScene {
         all(scene) {}
 };
 
-// Checks one ray: balanced, at most one interval, equal to the slab interval (or a touch).
-// check_even: every merged crossing must pair up (not for silhouette grazes, see all_hits.h).
-void ExpectExact(const CubeScene& s, const Eigen::Vector3d& o, const Eigen::Vector3d& d, int* touches,
-                 bool check_even) {
+// What the analytic slab test says a ray does with the cube.
+enum class RayKind { kMiss, kTouch, kOnFace, kThrough };
+
+// Checks one ray: balanced, at most one interval, equal to the slab interval (or a touch), and
+// returns its kind. check_even: every merged crossing must pair up (not for silhouette grazes,
+// see all_hits.h).
+RayKind ExpectExact(const CubeScene& s, const Eigen::Vector3d& o, const Eigen::Vector3d& d, bool check_even) {
   AllHits hits;
   s.all.Query(o.cast<float>(), d.cast<float>(), 0.f, std::numeric_limits<float>::infinity(), &hits);
   EXPECT_TRUE(hits.unbalanced_instances.empty()) << "o " << o.transpose() << " d " << d.transpose();
@@ -70,49 +74,55 @@ void ExpectExact(const CubeScene& s, const Eigen::Vector3d& o, const Eigen::Vect
   for (const auto& iv : hits.intervals)
     if (iv.t_out > iv.t_in) real.push_back(iv);
   if (slab && on_face) {  // nothing, or the whole face segment
-    if (real.empty()) return;
-    ASSERT_EQ(real.size(), 1u);
+    if (real.empty()) return RayKind::kOnFace;
+    EXPECT_EQ(real.size(), 1u);
     EXPECT_NEAR(real[0].t_in, t0, 2e-6 * (1 + t0));
     EXPECT_NEAR(real[0].t_out, t1, 2e-6 * (1 + t1));
-    return;
+    return RayKind::kOnFace;
   }
   if (!slab || t1 - t0 < 1e-6) {  // miss or a touch of an edge/vertex
-    if (slab) ++*touches;
     for (const auto& iv : real) EXPECT_LT(iv.t_out - iv.t_in, 1e-5) << "touch gave a long interval";
-    return;
+    return slab ? RayKind::kTouch : RayKind::kMiss;
   }
-  ASSERT_EQ(real.size(), 1u) << "o " << o.transpose() << " d " << d.transpose() << " raw hits " << hits.raw_hits;
-  EXPECT_NEAR(real[0].t_in, t0, 2e-6 * (1 + t0));
-  EXPECT_NEAR(real[0].t_out, t1, 2e-6 * (1 + t1));
+  EXPECT_EQ(real.size(), 1u) << "o " << o.transpose() << " d " << d.transpose() << " raw hits " << hits.raw_hits;
+  if (real.size() == 1) {
+    EXPECT_NEAR(real[0].t_in, t0, 2e-6 * (1 + t0));
+    EXPECT_NEAR(real[0].t_out, t1, 2e-6 * (1 + t1));
+  }
+  return RayKind::kThrough;
 }
 
 TEST(AllHitsTest, AxisRaysThroughVerticesAndEdgesOfSubdividedCube) {
   const CubeScene s(Rigid3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, 1)), 4);
-  int touches = 0, rays = 0;
+  std::map<RayKind, int> kinds;
   // Grid lines at multiples of 0.05 (n = 4 over 0.2 m); 0.025 steps hit quad diagonals and edges.
-  for (int a = -5; a <= 5; ++a) {
-    for (int b = -5; b <= 5; ++b) {
-      ExpectExact(s, {0.025 * a, 0.025 * b, 0}, {0, 0, 1}, &touches, true);
-      ++rays;
-    }
-  }
-  EXPECT_EQ(rays, 121);
+  for (int a = -5; a <= 5; ++a)
+    for (int b = -5; b <= 5; ++b) ++kinds[ExpectExact(s, {0.025 * a, 0.025 * b, 0}, {0, 0, 1}, true)];
+  // |a|, |b| <= 3: through the cube (7 x 7); |a| or |b| = 4 (the rest of 9 x 9): along a side
+  // face; |a| or |b| = 5: outside. An axis ray never merely touches the cube.
+  EXPECT_EQ(kinds[RayKind::kThrough], 49);
+  EXPECT_EQ(kinds[RayKind::kOnFace], 32);
+  EXPECT_EQ(kinds[RayKind::kMiss], 40);
+  EXPECT_EQ(kinds[RayKind::kTouch], 0);
 }
 
 TEST(AllHitsTest, PerspectiveRaysThroughEveryVertexOfRotatedCube) {
   const Eigen::Matrix3d r = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   const CubeScene s(Rigid3(r, Eigen::Vector3d(0.05, -0.03, 0.8)), 5);
   int touches = 0;
+  auto check = [&](const Eigen::Vector3d& p) {
+    touches += ExpectExact(s, Eigen::Vector3d::Zero(), p / p.z(), false) == RayKind::kTouch;
+  };
   const TriangleMesh& m = s.library.mesh(0);
   for (const auto& v : m.vertices) {
     const Eigen::Vector3d p = s.pose * v.cast<double>();
-    ExpectExact(s, Eigen::Vector3d::Zero(), p / p.z(), &touches, false);
+    check(p);
   }
   // And through the midpoints of every triangle edge (shared edges and quad diagonals).
   for (const auto& f : m.faces) {
     for (int k = 0; k < 3; ++k) {
       const Eigen::Vector3d p = s.pose * (0.5 * (m.vertices[f[k]] + m.vertices[f[(k + 1) % 3]])).cast<double>();
-      ExpectExact(s, Eigen::Vector3d::Zero(), p / p.z(), &touches, false);
+      check(p);
     }
   }
   EXPECT_GT(touches, 0);  // some rays graze the silhouette: they must not open an interval

@@ -265,7 +265,7 @@ TEST(BoxesCli, AsciiPlyWritesJsonAndNpyWithTheKnownBoxes) {
   const auto r = RunGtforge("boxes " + Q(dir / "room.ply") + " -o " + Q(dir / "out") + " -q -j 2");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("2 instance box(es); skipped 1 point(s)"), std::string::npos) << r.output;
-  EXPECT_EQ(testing::CountFiles(dir / "out"), 4);
+  EXPECT_EQ(testing::CountFiles(dir / "out"), 5);  // 4 box files and the manifest
   const std::vector<double> aabb = F8(dir / "out" / "room_aabb.npy", {2, 7});
   const std::vector<double> up = F8(dir / "out" / "room_upright.npy", {2, 8});
   const std::vector<double> obb = F8(dir / "out" / "room_obb.npy", {2, 15});

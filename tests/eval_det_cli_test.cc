@@ -112,7 +112,7 @@ TEST(EvalDetCliTest, JsonGtAndJsonPredictions) {
   EXPECT_NE(r.output.find("41.67  (mAP over 2 classes)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("sink (1 predictions)"), std::string::npos) << r.output;
   ExpectTinyMetrics(dir / "out");
-  EXPECT_EQ(CountFiles(dir / "out"), 4);
+  EXPECT_EQ(CountFiles(dir / "out"), 5);  // 4 metrics files and the manifest
 
   // Existing output is not overwritten without --overwrite.
   const auto again = RunGtforge("eval det --gt '" + (dir / "gt.json").string() + "' --pred '" +

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <limits>
@@ -97,13 +98,33 @@ TEST(ImageIo, Png8RgbKeepsChannelOrder) {
   EXPECT_EQ(ReadPng8(dir / "rgba.png").data, rgba.data);
 }
 
-TEST(ImageIo, PngIsDeterministic) {
+// FNV-1a 64 of `bytes`, as 16 hex digits.
+std::string Digest(const std::string& bytes) {
+  uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : bytes) h = (h ^ c) * 0x100000001b3ull;
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+// The encoders' bytes are fixed: every run, every process, every thread count writes these
+// files (digests recorded with Debian 12's zlib 1.2.13 and libpng 1.6.39; a library update that
+// changes them must be noticed, since datasets are compared byte for byte).
+TEST(ImageIo, PngBytesMatchTheRecordedDigests) {
   TempDir dir;
   Image8 img(64, 64, 3);
   for (size_t i = 0; i < img.data.size(); ++i) img.data[i] = static_cast<uint8_t>(i * 7);
-  WritePng(dir / "a.png", img);
-  WritePng(dir / "b.png", img);
-  EXPECT_EQ(ReadFileBytes(dir / "a.png"), ReadFileBytes(dir / "b.png"));
+  Image16 depth(64, 48, 1);
+  for (size_t i = 0; i < depth.data.size(); ++i) depth.data[i] = static_cast<uint16_t>(i * 977);
+  Image8 mask(64, 48, 1, 0);
+  for (int y = 10; y < 30; ++y)
+    for (int x = 5; x < 40; ++x) mask.at(x, y) = 1;
+  WritePng(dir / "rgb.png", img, 1);
+  WritePng16(dir / "depth.png", depth, 1);
+  WriteMaskPng(dir / "mask.png", mask);
+  EXPECT_EQ(Digest(ReadFileBytes(dir / "rgb.png")), "947ab84dc627dbcd");
+  EXPECT_EQ(Digest(ReadFileBytes(dir / "depth.png")), "3bdbfa13103c8567");
+  EXPECT_EQ(Digest(ReadFileBytes(dir / "mask.png")), "3795d2394266a8e0");
 }
 
 TEST(ImageIo, JpegRoundTripIsClose) {

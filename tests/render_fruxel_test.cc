@@ -19,7 +19,10 @@ using testing::TempDir;
 
 // testing::SmallSpec, 1 scene x 2 frames.
 void WriteOneSceneSpec(const TempDir& dir) {
-  WriteOneSceneSpec(dir);
+  nlohmann::json spec = testing::SmallSpec();
+  spec["scenes"] = 1;
+  spec["frames_per_scene"] = 2;
+  WriteFileAtomic(dir / "spec.json", spec.dump());
 }
 
 TEST(RenderFruxel, WritesTheFruxelPassAndMatchesGtforgeFruxel) {

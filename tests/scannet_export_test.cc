@@ -94,7 +94,7 @@ TEST(ScannetExport, SampleBothLayoutsEqualHandComputedValues) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("3 box(es)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("not a detection class: 1: wall (nyu40 1)"), std::string::npos) << r.output;
-  EXPECT_EQ(testing::CountFiles(out), 10);
+  EXPECT_EQ(testing::CountFiles(out), 10 + 1);  // and the manifest
   const fs::path vn = out / "votenet", mm = out / "mmdet3d";
   const std::string s = kScene;
   ExpectNpyFile(vn / (s + "_vert.npy"), "<f4", "(30, 6)", 30 * 6 * 4);
@@ -155,11 +155,11 @@ TEST(ScannetExport, SingleLayoutsWriteIntoTheOutputFolder) {
   TempDir dir;
   auto r = RunGtforge("scannet export " + Q(SampleScan()) + " -o " + Q(dir / "vn") + " -q --labels " + Q(LabelsTsv()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(testing::CountFiles(dir / "vn"), 4);
+  EXPECT_EQ(testing::CountFiles(dir / "vn"), 4 + 1);  // and the manifest
   EXPECT_TRUE(fs::exists(dir / "vn" / (std::string(kScene) + "_bbox.npy")));
   r = RunGtforge("scannet export " + Q(SampleScan()) + " -o " + Q(dir / "mm") + " --layout mmdet3d -q");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(testing::CountFiles(dir / "mm"), 6);
+  EXPECT_EQ(testing::CountFiles(dir / "mm"), 6 + 1);
   EXPECT_EQ(testing::NpyValues<double>(dir / "mm" / (std::string(kScene) + "_unaligned_bbox.npy")), kUnaligned);
   // Existing output is not overwritten without --overwrite.
   r = RunGtforge("scannet export " + Q(SampleScan()) + " -o " + Q(dir / "mm") + " --layout mmdet3d -q");
@@ -167,7 +167,7 @@ TEST(ScannetExport, SingleLayoutsWriteIntoTheOutputFolder) {
   EXPECT_NE(r.output.find("--overwrite"), std::string::npos) << r.output;
   r = RunGtforge("scannet export " + Q(SampleScan()) + " -o " + Q(dir / "mm") + " --layout mmdet3d -q --overwrite");
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(testing::CountFiles(dir / "mm"), 6);
+  EXPECT_EQ(testing::CountFiles(dir / "mm"), 6 + 1);
 }
 
 TEST(ScannetExport, SplitFileAndSeededMaxPoints) {

@@ -192,7 +192,7 @@ TEST(ScannetImages, SeededSubsetIsReproducibleSortedAndThreadIndependent) {
   EXPECT_TRUE(std::is_sorted(a.begin(), a.end()));
   EXPECT_EQ(std::set<int>(a.begin(), a.end()).size(), 10u);
   for (int f : a) EXPECT_FALSE(kInvalid.count(f)) << f;
-  EXPECT_EQ(testing::CountFiles(dir / "a"), 10 * 2 + 2);
+  EXPECT_EQ(testing::CountFiles(dir / "a"), 10 * 2 + 2 + 1);  // and the manifest of a/
   for (const auto& e : fs::recursive_directory_iterator(dir / "a")) {  // -j 1 and -j 4: identical files
     if (!e.is_regular_file()) continue;
     const fs::path rel = fs::relative(e.path(), dir / "a");
@@ -256,7 +256,7 @@ TEST(ScannetImages, SplitFileNoAxisAlignmentAndOverwrite) {
   r = RunGtforge(base + " --overwrite --frames 2");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(testing::CountFiles(dir / "out" / "scene0001_00"), 2 * 2 + 2) << "2 x (jpg, txt), intrinsic, index";
-  EXPECT_EQ(testing::CountFiles(dir / "out"), 2 * (2 * 2 + 2));
+  EXPECT_EQ(testing::CountFiles(dir / "out"), 2 * (2 * 2 + 2) + 1);  // and the manifest
 }
 
 TEST(ScannetImages, BadInputWritesNothing) {
