@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -71,13 +72,41 @@ AxisBox3 JsonBox(const JsonRef& ref) {
   return MakeBox(b, [&](const std::string& m) { ref.Fail(m); });
 }
 
+// Keys of box objects that the readers do not know, for one warning per file.
+struct UnknownKeys {
+  std::map<std::string, std::pair<size_t, std::string>> keys;  // key -> (boxes, first path)
+  void Note(const JsonRef& box, const std::vector<std::string>& known) {
+    for (const auto& [key, child] : box.Items()) {
+      if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+      auto& k = keys[key];
+      if (k.first++ == 0) k.second = child.Where();
+    }
+  }
+  // "<file>: ignored unknown key(s) in prediction boxes: "scores" (12 boxes, first at <path>); expected bbox, label, score"
+  void Report(const std::string& file, const char* what, const std::vector<std::string>& known,
+              std::vector<std::string>* warnings) const {
+    if (keys.empty() || !warnings) return;
+    std::string list, expected;
+    for (const auto& [key, seen] : keys)
+      list += (list.empty() ? "" : ", ") + nlohmann::json(key).dump() + " (" + std::to_string(seen.first) +
+              (seen.first == 1 ? " box" : " boxes") + ", first at " + seen.second + ")";
+    for (const auto& k : known) expected += (expected.empty() ? "" : ", ") + k;
+    warnings->push_back(file + ": ignored unknown key(s) in " + what + " boxes: " + list + "; expected only " + expected);
+  }
+};
+
+const std::vector<std::string> kPredKeys = {"bbox", "label", "score"};
+const std::vector<std::string> kGtKeys = {"bbox", "label"};
+
 // Fills `out` from a JSON list of boxes at `list`.
-void ReadGtList(const JsonRef& list, DetIntLabels int_labels, std::vector<LabeledBox3>& out, int& ignored) {
+void ReadGtList(const JsonRef& list, DetIntLabels int_labels, std::vector<LabeledBox3>& out, int& ignored,
+                UnknownKeys& unknown) {
   const size_t n = list.ArraySize();
   out.reserve(out.size() + n);
   for (size_t i = 0; i < n; ++i) {
     const JsonRef e = list[i];
     e.ExpectObject();
+    unknown.Note(e, kGtKeys);
     const AxisBox3 box = JsonBox(e["bbox"]);
     const int c = JsonLabel(e["label"], int_labels, true);
     if (c < 0) {
@@ -88,12 +117,13 @@ void ReadGtList(const JsonRef& list, DetIntLabels int_labels, std::vector<Labele
   }
 }
 
-void ReadPredList(const JsonRef& list, DetIntLabels int_labels, std::vector<ScoredBox3>& out) {
+void ReadPredList(const JsonRef& list, DetIntLabels int_labels, std::vector<ScoredBox3>& out, UnknownKeys& unknown) {
   const size_t n = list.ArraySize();
   out.reserve(out.size() + n);
   for (size_t i = 0; i < n; ++i) {
     const JsonRef e = list[i];
     e.ExpectObject();
+    unknown.Note(e, kPredKeys);
     ScoredBox3 p;
     p.box = JsonBox(e["bbox"]);
     p.label = JsonLabel(e["label"], int_labels, false);
@@ -150,7 +180,7 @@ std::string ClassName(int label) {
 
 }  // namespace
 
-DetGroundTruth ReadDetGroundTruth(const fs::path& path, DetIntLabels int_labels) {
+DetGroundTruth ReadDetGroundTruth(const fs::path& path, DetIntLabels int_labels, std::vector<std::string>* warnings) {
   DetGroundTruth gt;
   if (fs::is_directory(path)) {
     // scene -> (file, is "_aligned_bbox"): "_bbox.npy" wins over "_aligned_bbox.npy".
@@ -172,11 +202,14 @@ DetGroundTruth ReadDetGroundTruth(const fs::path& path, DetIntLabels int_labels)
   const nlohmann::json j = ParseJsonFile(path);
   const JsonRef root(j, path.string());
   root.ExpectObject();
-  for (const auto& [scene, list] : root.Items()) ReadGtList(list, int_labels, gt.scenes[scene], gt.ignored_boxes);
+  UnknownKeys unknown;
+  for (const auto& [scene, list] : root.Items()) ReadGtList(list, int_labels, gt.scenes[scene], gt.ignored_boxes, unknown);
+  unknown.Report(path.string(), "ground-truth", kGtKeys, warnings);
   return gt;
 }
 
-std::map<std::string, std::vector<ScoredBox3>> ReadDetPredictions(const fs::path& path, DetIntLabels int_labels) {
+std::map<std::string, std::vector<ScoredBox3>> ReadDetPredictions(const fs::path& path, DetIntLabels int_labels,
+                                                                  std::vector<std::string>* warnings) {
   std::map<std::string, std::vector<ScoredBox3>> pred;
   if (fs::is_directory(path)) {
     std::vector<fs::path> files;
@@ -185,7 +218,9 @@ std::map<std::string, std::vector<ScoredBox3>> ReadDetPredictions(const fs::path
     if (files.empty()) throw std::runtime_error(path.string() + ": no {scene}.json prediction files in this folder");
     for (const fs::path& f : files) {
       const nlohmann::json j = ParseJsonFile(f);
-      ReadPredList(JsonRef(j, f.string()), int_labels, pred[f.stem().string()]);
+      UnknownKeys unknown;
+      ReadPredList(JsonRef(j, f.string()), int_labels, pred[f.stem().string()], unknown);
+      unknown.Report(f.string(), "prediction", kPredKeys, warnings);
     }
     return pred;
   }
@@ -193,7 +228,9 @@ std::map<std::string, std::vector<ScoredBox3>> ReadDetPredictions(const fs::path
   const nlohmann::json j = ParseJsonFile(path);
   const JsonRef root(j, path.string());
   root.ExpectObject();
-  for (const auto& [scene, list] : root.Items()) ReadPredList(list, int_labels, pred[scene]);
+  UnknownKeys unknown;
+  for (const auto& [scene, list] : root.Items()) ReadPredList(list, int_labels, pred[scene], unknown);
+  unknown.Report(path.string(), "prediction", kPredKeys, warnings);
   return pred;
 }
 

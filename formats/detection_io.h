@@ -27,13 +27,18 @@ struct DetGroundTruth {
 };
 
 // A folder of `*_bbox.npy` (M,7 '<f8' or '<f4' rows [cx,cy,cz,dx,dy,dz,nyu40id]) or a JSON file
-// `{scene: [{"bbox": [cx,cy,cz,dx,dy,dz], "label": L}]}`.
-DetGroundTruth ReadDetGroundTruth(const std::filesystem::path& path, DetIntLabels int_labels);
+// `{scene: [{"bbox": [cx,cy,cz,dx,dy,dz], "label": L}]}`. Box keys other than bbox and label are
+// ignored with one line per file added to `warnings` (when given) naming them.
+DetGroundTruth ReadDetGroundTruth(const std::filesystem::path& path, DetIntLabels int_labels,
+                                  std::vector<std::string>* warnings = nullptr);
 
 // A JSON file `{scene: [{"bbox": [...], "label": L, "score": s}]}` or a folder of `{scene}.json`
 // files, each a list `[{"bbox", "label", "score"}]`. List order is kept (it breaks score ties).
+// Box keys other than bbox, label and score (a typo such as "scores", an extra "yaw") are ignored
+// with one line per file added to `warnings` (when given), naming each key, its count and first place.
 std::map<std::string, std::vector<ScoredBox3>> ReadDetPredictions(const std::filesystem::path& path,
-                                                                  DetIntLabels int_labels);
+                                                                  DetIntLabels int_labels,
+                                                                  std::vector<std::string>* warnings = nullptr);
 
 // Scenes in name order, each with its GT and predictions. A GT scene without predictions gets
 // none; a prediction scene missing from the GT throws (naming it), since that is a mix-up.

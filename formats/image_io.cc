@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "formats/atomic_file.h"
+#include "formats/image_check.h"
 
 namespace gtforge {
 
@@ -113,7 +114,7 @@ std::string EncodeBytes(const fs::path& path, const char* ext, const cv::Mat& m,
   try {
     ok = cv::imencode(ext, m, buf, params);
   } catch (const cv::Exception& e) {
-    Fail(path, std::string("encoding failed: ") + e.what());
+    Fail(path, "encoding failed: " + e.err + " (OpenCV " + e.func + ")");  // e.what() spans lines
   }
   if (!ok) Fail(path, "encoding failed");
   return std::string(reinterpret_cast<const char*>(buf.data()), buf.size());
@@ -126,12 +127,22 @@ void Encode(const fs::path& path, const char* ext, const cv::Mat& m, const std::
 cv::Mat Decode(const fs::path& path) {
   if (!fs::exists(path)) Fail(path, "file not found");
   const std::string bytes = ReadFileBytes(path);
+  // Checked before OpenCV sees them: its decoders accept a truncated JPEG with a warning on stderr
+  // (returning a partly grey image), and libpng prints lines of its own before failing.
+  if (LooksLikeJpeg(bytes)) {
+    const std::string problem = JpegStructureProblem(bytes);
+    if (!problem.empty()) Fail(path, "corrupt JPEG: " + problem);
+  } else if (LooksLikePng(bytes)) {
+    const std::string problem = PngStructureProblem(bytes);
+    if (!problem.empty()) Fail(path, "corrupt PNG: " + problem);
+  }
+  QuietOpenCvLogging();
   cv::Mat m;
   try {
     m = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data())),
                      cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
-    Fail(path, std::string("cannot decode image: ") + e.what());
+    Fail(path, "cannot decode image: " + e.err + " (OpenCV " + e.func + ")");  // e.what() spans lines
   }
   if (m.empty()) Fail(path, "cannot decode image (not a PNG/JPEG or corrupt)");
   return m;

@@ -9,6 +9,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "formats/image_check.h"
 #include "formats/image_io.h"
 
 namespace gtforge {
@@ -33,7 +34,14 @@ bool IsImageFile(const fs::path& p) {
 }
 
 void OpenVideo(cv::VideoCapture& video, const fs::path& path) {
-  if (!video.open(path.string()) || !video.isOpened())
+  QuietOpenCvLogging();  // GStreamer / FFmpeg backend warnings would leak onto stderr
+  bool opened = false;
+  try {
+    opened = video.open(path.string()) && video.isOpened();
+  } catch (const cv::Exception&) {
+    opened = false;
+  }
+  if (!opened)
     throw std::runtime_error(path.string() + ": cannot open as a video (OpenCV found no decoder for it)");
 }
 
@@ -85,7 +93,13 @@ Image8 ImageSequence::Read(int i) const {
     ++impl_->next_video_frame;
   }
   cv::Mat bgr;
-  if (!impl_->video.read(bgr) || bgr.empty())
+  bool ok = false;
+  try {
+    ok = impl_->video.read(bgr) && !bgr.empty();
+  } catch (const cv::Exception&) {
+    ok = false;
+  }
+  if (!ok)
     throw std::runtime_error(impl_->source.string() + ": cannot decode frame " + std::to_string(i));
   ++impl_->next_video_frame;
   cv::Mat rgb;

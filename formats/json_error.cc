@@ -4,6 +4,8 @@
 #include <cctype>
 #include <cmath>
 #include <limits>
+#include <new>
+#include <set>
 #include <stdexcept>
 
 #include "formats/atomic_file.h"
@@ -41,11 +43,81 @@ std::pair<size_t, size_t> LineColumn(std::string_view text, size_t byte) {
   return {line, col};
 }
 
+// Where the parser is, for the duplicate-key message: one frame per open object or array.
+struct OpenValue {
+  bool is_array = false;
+  size_t index = 0;            // arrays: index of the element being parsed
+  std::string key;             // objects: the key whose value is being parsed
+  std::set<std::string> keys;  // objects: keys seen so far
+};
+
+std::string PathOf(const std::vector<OpenValue>& stack) {
+  std::string path;
+  for (size_t i = 0; i + 1 < stack.size(); ++i) {  // the innermost frame is the object itself
+    const OpenValue& f = stack[i];
+    path = f.is_array ? path + "[" + std::to_string(f.index) + "]" : JoinKey(path, f.key);
+  }
+  return path.empty() ? "the top-level object" : path;
+}
+
 }  // namespace
+
+nlohmann::json ParseJsonStrict(std::string_view text, const std::string& source, bool ignore_comments) {
+  using nlohmann::json;
+  std::vector<OpenValue> stack;
+  // A value of the innermost open array is complete: the next one has the next index.
+  const auto completed = [&stack] {
+    if (!stack.empty() && stack.back().is_array) ++stack.back().index;
+  };
+  const json::parser_callback_t check = [&](int /*depth*/, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+      case json::parse_event_t::array_start:
+        stack.push_back(OpenValue{event == json::parse_event_t::array_start, 0, "", {}});
+        break;
+      case json::parse_event_t::key: {
+        OpenValue& top = stack.back();
+        top.key = parsed.get<std::string>();
+        if (!top.keys.insert(top.key).second)
+          throw std::runtime_error(source + ": duplicate key " + json(top.key).dump() + " in " + PathOf(stack) +
+                                   " (each key may appear once per object)");
+        break;
+      }
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        stack.pop_back();
+        completed();
+        break;
+      case json::parse_event_t::value:
+        completed();
+        break;
+    }
+    return true;
+  };
+  try {
+    return json::parse(text.begin(), text.end(), check, /*allow_exceptions=*/true, ignore_comments);
+  } catch (const json::out_of_range& e) {
+    // nlohmann: "[json.exception.out_of_range.406] number overflow parsing '1e999'".
+    std::string what = e.what();
+    const size_t q1 = what.find('\''), q2 = q1 == std::string::npos ? q1 : what.find('\'', q1 + 1);
+    if (e.id == 406 && q2 != std::string::npos) {
+      const std::string number = what.substr(q1 + 1, q2 - q1 - 1);
+      const size_t at = text.find(number);
+      const std::string line = at == std::string::npos ? "" : "line " + std::to_string(LineColumn(text, at).first) + ": ";
+      throw std::runtime_error(source + ": " + line + "number " + number +
+                               " is out of range (expected a finite number, magnitude below 1.8e308)");
+    }
+    const size_t colon = what.find("] ");
+    if (what.rfind("[json.exception", 0) == 0 && colon != std::string::npos) what = what.substr(colon + 2);
+    throw std::runtime_error(source + ": " + what);
+  } catch (const std::bad_alloc&) {
+    throw std::runtime_error(source + ": out of memory while parsing " + std::to_string(text.size()) + " bytes of JSON");
+  }
+}
 
 nlohmann::json ParseJsonText(std::string_view text, const std::string& source) {
   try {
-    return nlohmann::json::parse(text.begin(), text.end());
+    return ParseJsonStrict(text, source);
   } catch (const nlohmann::json::parse_error& e) {
     // e.byte is the 1-based index of the offending character.
     const size_t byte = e.byte > 0 ? e.byte - 1 : 0;

@@ -14,7 +14,15 @@
 
 namespace gtforge {
 
-// Parses `text`; a syntax error throws std::runtime_error "<source>: JSON syntax error at line L,
+// Parses `text` strictly: an object that repeats a key throws std::runtime_error
+// "<source>: duplicate key \"k\" in <path> (each key may appear once per object)", a number
+// outside the double range (1e999) throws "<source>: line L: number 1e999 is out of range
+// (expected a finite number)", and running out of memory throws "<source>: ... out of memory".
+// A syntax error is left to the caller as nlohmann::json::parse_error (for its own formatting).
+// Every JSON file gtforge reads goes through here (DESIGN.md §2: duplicate keys are an error).
+nlohmann::json ParseJsonStrict(std::string_view text, const std::string& source, bool ignore_comments = false);
+
+// ParseJsonStrict; a syntax error throws std::runtime_error "<source>: JSON syntax error at line L,
 // column C (byte B): <parser message>".
 nlohmann::json ParseJsonText(std::string_view text, const std::string& source);
 

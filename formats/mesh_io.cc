@@ -3,10 +3,14 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <limits>
+#include <new>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
+#include <string_view>
 
+#include "formats/image_check.h"
 #include "formats/mesh_io_internal.h"
 #include "formats/ply_reader.h"
 
@@ -16,8 +20,20 @@ namespace mesh_io {
 Image8 DecodeImageRgb(const unsigned char* bytes, size_t size) {
   Image8 out;
   if (bytes == nullptr || size == 0) return out;
+  // A damaged texture is "cannot be decoded" (a warning of the caller), not a grey half-image
+  // with libjpeg / libpng lines on stderr.
+  const std::string_view view(reinterpret_cast<const char*>(bytes), size);
+  if (LooksLikeJpeg(view) && !JpegStructureProblem(view).empty()) return out;
+  if (LooksLikePng(view) && !PngStructureProblem(view).empty()) return out;
+  if (size > static_cast<size_t>(std::numeric_limits<int>::max())) return out;
+  QuietOpenCvLogging();
   const cv::Mat raw(1, static_cast<int>(size), CV_8U, const_cast<unsigned char*>(bytes));
-  cv::Mat bgr = cv::imdecode(raw, cv::IMREAD_COLOR);  // 8-bit, 3 channels, alpha dropped
+  cv::Mat bgr;
+  try {
+    bgr = cv::imdecode(raw, cv::IMREAD_COLOR);  // 8-bit, 3 channels, alpha dropped
+  } catch (const cv::Exception&) {
+    return out;
+  }
   if (bgr.empty()) return out;
   cv::Mat rgb;
   cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
@@ -88,8 +104,9 @@ std::string LowerExtension(const std::filesystem::path& path) {
 
 }  // namespace
 
-TriangleMesh LoadMesh(const std::filesystem::path& path, double scale,
-                      std::vector<std::string>* warnings) {
+namespace {
+
+TriangleMesh LoadMeshUnguarded(const std::filesystem::path& path, double scale, std::vector<std::string>* warnings) {
   const std::string who = path.string();
   if (!(std::isfinite(scale) && scale > 0))
     throw std::runtime_error(who + ": scale must be a positive number, got " + std::to_string(scale));
@@ -113,7 +130,13 @@ TriangleMesh LoadMesh(const std::filesystem::path& path, double scale,
       throw std::runtime_error(who + ": vertex " + std::to_string(i) + " is not finite (NaN or Inf)");
   }
   if (scale != 1.0) {
-    for (auto& v : mesh.vertices) v = (v.cast<double>() * scale).cast<float>();
+    for (size_t i = 0; i < mesh.vertices.size(); ++i) {
+      Eigen::Vector3f& v = mesh.vertices[i];
+      v = (v.cast<double>() * scale).cast<float>();
+      if (!v.allFinite())
+        throw std::runtime_error(who + ": vertex " + std::to_string(i) + " times scale " + std::to_string(scale) +
+                                 " is not finite (overflows float)");
+    }
   }
   try {
     mesh.Check();
@@ -121,6 +144,18 @@ TriangleMesh LoadMesh(const std::filesystem::path& path, double scale,
     throw std::runtime_error(e.what());  // Check() names the mesh by `who` already
   }
   return mesh;
+}
+
+}  // namespace
+
+TriangleMesh LoadMesh(const std::filesystem::path& path, double scale, std::vector<std::string>* warnings) {
+  try {
+    return LoadMeshUnguarded(path, scale, warnings);
+  } catch (const std::bad_alloc&) {
+    throw std::runtime_error(path.string() + ": out of memory loading the mesh (corrupt sizes in the file?)");
+  } catch (const std::length_error& e) {
+    throw std::runtime_error(path.string() + ": out of memory loading the mesh (" + std::string(e.what()) + ")");
+  }
 }
 
 TriangleMesh LoadMesh(const std::filesystem::path& path, double scale) {

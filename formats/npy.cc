@@ -112,10 +112,22 @@ NpyArray DecodeNpy(const std::string& b, const std::string& what) {
     while (pos < dims.size() && (dims[pos] == ' ' || dims[pos] == ',')) ++pos;
     if (pos >= dims.size()) break;
     size_t used = 0;
-    a.shape.push_back(std::stoull(dims.substr(pos), &used));
+    unsigned long long dim = 0;
+    try {
+      dim = std::stoull(dims.substr(pos), &used);
+    } catch (const std::exception&) {
+      fail("shape (" + dims + "): expected non-negative integers");
+    }
+    if (dims[pos] == '-') fail("shape (" + dims + "): expected non-negative integers");
+    a.shape.push_back(dim);
     pos += used;
   }
-  const size_t bytes = a.size() * NpyItemSize(a.dtype);
+  // The shape comes from the file: its byte count must not overflow before it is compared with
+  // the data actually there.
+  size_t bytes = NpyItemSize(a.dtype);
+  for (size_t d : a.shape)
+    if (__builtin_mul_overflow(bytes, d, &bytes))
+      fail("shape (" + dims + ") needs more bytes than can be addressed (corrupt header)");
   if (b.size() - start - len != bytes)
     fail("data has " + std::to_string(b.size() - start - len) + " bytes, shape needs " + std::to_string(bytes));
   a.data = b.substr(start + len);

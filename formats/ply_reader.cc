@@ -1,7 +1,9 @@
 #include "formats/ply_reader.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <new>
 #include <sstream>
 #include <stdexcept>
 
@@ -81,7 +83,66 @@ const PlyData::Element* PlyData::Find(const std::string& name) const {
   return nullptr;
 }
 
+namespace {
+
+PlyData ReadPlyDataUnchecked(const std::filesystem::path& path);
+
+// Values the PLY holds that no consumer may see: non-finite vertex coordinates and face indices
+// outside the vertex element. Throws "<file>: vertex 12: z is nan (expected a finite number)" or
+// "<file>: face 3 indexes vertex 999 of 30 (expected 0..29)".
+void CheckPlyValues(const std::string& who, const PlyData& ply) {
+  const PlyData::Element* v = ply.Find("vertex");
+  if (v) {
+    for (const char* axis : {"x", "y", "z"}) {
+      const auto it = v->scalars.find(axis);
+      if (it == v->scalars.end()) continue;
+      for (size_t i = 0; i < it->second.size(); ++i) {
+        const double value = it->second[i];
+        if (!std::isfinite(value) || std::fabs(value) > 3.4e38) {
+          std::ostringstream os;
+          os << who << ": vertex " << i << ": " << axis << " = " << value
+             << " is not finite (expected a finite number within float range)";
+          throw std::runtime_error(os.str());
+        }
+      }
+    }
+  }
+  const PlyData::Element* f = ply.Find("face");
+  if (!f) return;
+  const size_t n = v ? v->count : 0;
+  for (const char* key : {"vertex_indices", "vertex_index"}) {
+    const auto it = f->lists.find(key);
+    if (it == f->lists.end()) continue;
+    const std::vector<size_t>& off = f->list_offsets.at(key);
+    for (size_t row = 0; row + 1 < off.size(); ++row)
+      for (size_t k = off[row]; k < off[row + 1]; ++k) {
+        const long long idx = it->second[k];
+        if (idx < 0 || static_cast<unsigned long long>(idx) >= n)
+          throw std::runtime_error(who + ": face " + std::to_string(row) + " indexes vertex " + std::to_string(idx) +
+                                   " of " + std::to_string(n) +
+                                   (n ? " (expected 0.." + std::to_string(n - 1) + ")" : " (the file has no vertices)"));
+      }
+  }
+}
+
+}  // namespace
+
 PlyData ReadPlyData(const std::filesystem::path& path) {
+  const std::string who = path.string();
+  try {
+    PlyData ply = ReadPlyDataUnchecked(path);
+    CheckPlyValues(who, ply);
+    return ply;
+  } catch (const std::bad_alloc&) {
+    throw std::runtime_error(who + ": out of memory reading the PLY file");
+  } catch (const std::length_error& e) {
+    throw std::runtime_error(who + ": out of memory reading the PLY file (" + e.what() + ")");
+  }
+}
+
+namespace {
+
+PlyData ReadPlyDataUnchecked(const std::filesystem::path& path) {
   const std::string who = path.string();
   const std::string bytes = ReadFileBytes(path);
   const size_t end = bytes.find("end_header");
@@ -156,6 +217,21 @@ PlyData ReadPlyData(const std::filesystem::path& path) {
       std::vector<size_t>* offsets = nullptr;
     };
     std::vector<Target> targets;
+    // Counts come from the header: check them against the bytes left before allocating (a header
+    // claiming 4e9 vertices in a 1 kB file is corrupt, not a reason to reserve 32 GB).
+    {
+      size_t row_bytes = 0;  // the least bytes one row takes (binary), or tokens (ascii)
+      for (const auto& p : d.props) row_bytes += format == PlyFormat::kAscii ? 2 : TypeSize(p.is_list() ? p.count_type : p.type);
+      const size_t left = format == PlyFormat::kAscii ? bytes.size() - data + 1 : bytes.size() - pos;
+      if (row_bytes > 0 && d.count > left / row_bytes)
+        throw std::runtime_error(who + ": header: element '" + d.name + "' " + std::to_string(d.count) +
+                                 " rows need at least " + std::to_string(row_bytes) + " bytes each, the file has " +
+                                 std::to_string(left) + " bytes of data left (corrupt count or truncated file)");
+      if (row_bytes == 0 && d.count > 0) {
+        out.elements.push_back(std::move(e));  // no properties: nothing to read
+        continue;
+      }
+    }
     for (const auto& p : d.props) {
       Target t{&p};
       if (!p.is_list()) {
@@ -204,6 +280,8 @@ PlyData ReadPlyData(const std::filesystem::path& path) {
   }
   return out;
 }
+
+}  // namespace
 
 namespace mesh_io {
 

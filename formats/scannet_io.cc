@@ -1,5 +1,6 @@
 #include "formats/scannet_io.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -43,6 +44,15 @@ std::vector<int64_t> IntArray(const JsonRef& ref) {
   }
   return out;
 }
+
+std::string Num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+// ScanNet writes axisAlignment with 6 decimals: R^T R is the identity to about 1e-6.
+constexpr double kAxisAlignTolerance = 1e-3;
 
 }  // namespace
 
@@ -129,6 +139,25 @@ bool ReadScannetAxisAlignment(const fs::path& meta, std::array<double, 16>& out)
     if (v.size() != 16)
       throw std::runtime_error(meta.string() + ": line " + std::to_string(line_no) +
                                ": axisAlignment: expected 16 numbers (4x4 row-major), got " + std::to_string(v.size()));
+    // ScanNet's axisAlignment is a rigid transform (a rotation about z and a translation): a
+    // singular or scaled matrix (e.g. all zeros) would collapse or distort every box.
+    const std::string where = meta.string() + ": line " + std::to_string(line_no) + ": axisAlignment: ";
+    if (v[12] != 0 || v[13] != 0 || v[14] != 0 || v[15] != 1)
+      throw std::runtime_error(where + "last row is [" + Num(v[12]) + " " + Num(v[13]) + " " + Num(v[14]) + " " +
+                               Num(v[15]) + "], expected [0 0 0 1] (a rigid 4x4 transform)");
+    double worst = 0;  // max |R^T R - I|
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) {
+        double dot = 0;
+        for (int k = 0; k < 3; ++k) dot += v[4 * k + a] * v[4 * k + b];
+        worst = std::max(worst, std::fabs(dot - (a == b ? 1.0 : 0.0)));
+      }
+    const double det = v[0] * (v[5] * v[10] - v[6] * v[9]) - v[1] * (v[4] * v[10] - v[6] * v[8]) +
+                       v[2] * (v[4] * v[9] - v[5] * v[8]);
+    if (!(worst <= kAxisAlignTolerance) || !(det > 0))
+      throw std::runtime_error(where + "the top-left 3x3 is not a rotation (determinant " + Num(det) +
+                               ", orthonormality error " + Num(worst) + ", tolerance " + Num(kAxisAlignTolerance) +
+                               "): expected a rigid transform");
     for (int i = 0; i < 16; ++i) out[i] = v[i];
     return true;
   }
@@ -150,7 +179,10 @@ ScannetRawScan ReadScannetScan(const fs::path& folder_in) {
   try {
     ply = ReadPlyData(ply_path);
   } catch (const std::exception& e) {
-    throw std::runtime_error(scene + ": unreadable PLY " + ply_path.string() + ": " + e.what());
+    // The reader's message starts with the PLY's path already: say it once.
+    const std::string what = e.what();
+    throw std::runtime_error(scene + ": unreadable PLY " +
+                             (what.rfind(ply_path.string(), 0) == 0 ? what : ply_path.string() + ": " + what));
   }
   const PlyData::Element* vertex = ply.Find("vertex");
   if (!vertex) throw std::runtime_error(scene + ": " + ply_path.string() + ": unreadable PLY: no vertex element");
@@ -163,6 +195,14 @@ ScannetRawScan ReadScannetScan(const fs::path& folder_in) {
                                "' (expected x y z red green blue)");
     cols[c] = &it->second;
   }
+  for (int c = 3; c < 6; ++c)  // x y z are checked by ReadPlyData
+    for (size_t i = 0; i < vertex->count; ++i)
+      if (!std::isfinite((*cols[c])[i]) || std::fabs((*cols[c])[i]) > 3.4e38) {
+        std::ostringstream os;
+        os << scene << ": " << ply_path.string() << ": vertex " << i << ": " << names[c] << " = " << (*cols[c])[i]
+           << " is not finite (expected a colour value)";
+        throw std::runtime_error(os.str());
+      }
   scan.num_vertices = vertex->count;
   scan.xyzrgb.resize(scan.num_vertices * 6);
   for (size_t i = 0; i < scan.num_vertices; ++i)

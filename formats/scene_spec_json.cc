@@ -17,6 +17,15 @@ namespace fs = std::filesystem;
 
 std::string Quote(const std::string& s) { return "\"" + s + "\""; }
 
+// Ranges of the numbers that reach rays, poses and depth images (DESIGN.md §2: numbers from files
+// are checked, with the range in the message).
+constexpr double kMaxCoordinate = 1e5;                    // metres: positions, translations, sizes
+constexpr double kMinFocal = 1e-2, kMaxFocal = 1e7;       // pixels: fx, fy
+constexpr double kMaxPrincipal = 1e6;                     // pixels: |cx|, |cy|
+constexpr double kMinScale = 1e-6, kMaxScale = 1e6;       // model scale factors
+constexpr double kMinDepthScale = 1e-3, kMaxDepthScale = 1e3;  // mm per depth PNG unit
+constexpr double kMaxIntensity = 1e6;
+
 // Short rendering of a JSON value for "got ..." in messages.
 std::string Describe(const json& j) {
   std::string s = j.dump();
@@ -76,6 +85,14 @@ class Node {
                   (hi_open ? ")" : "]") + ", got " + Num(v));
     return v;
   }
+  // A number in [lo, hi]: "expected a finite number in [lo, hi], got v". The bounds keep every
+  // value that reaches a ray, a pose or a depth conversion far from float overflow.
+  double InRange(double lo, double hi) const {
+    const double v = Double();
+    if (!(v >= lo && v <= hi))
+      Fail("expected a finite number in [" + Num(lo) + ", " + Num(hi) + "], got " + Num(v));
+    return v;
+  }
   double Positive() const {
     const double v = Double();
     if (!(v > 0)) Fail("must be > 0, got " + Num(v));
@@ -121,14 +138,24 @@ class Node {
     const auto v = Numbers(2);
     return {v[0], v[1]};
   }
+  // A point or offset in metres, each coordinate within +-kMaxCoordinate.
   Eigen::Vector3d Vec3() const {
-    const auto v = Numbers(3);
-    return {v[0], v[1], v[2]};
+    Numbers(3);
+    Eigen::Vector3d v;
+    for (int i = 0; i < 3; ++i) v[i] = At(i).InRange(-kMaxCoordinate, kMaxCoordinate);
+    return v;
   }
+  // Two sizes in metres, each in (0, kMaxCoordinate].
   Eigen::Vector2d PositiveVec2() const {
     const Eigen::Vector2d v = Vec2();
     for (int i = 0; i < 2; ++i) At(i).Positive();
+    for (int i = 0; i < 2; ++i) At(i).InRange(0, kMaxCoordinate);
     return v;
+  }
+  // A length in metres in (0, kMaxCoordinate].
+  double Length() const {
+    Positive();
+    return InRange(0, kMaxCoordinate);
   }
   Eigen::Vector3f Color() const {
     Numbers(3);
@@ -169,7 +196,7 @@ Rigid3 ParsePose(const Node& n, const char* matrix_key) {
     const auto v = m.Numbers(16);
     for (int i = 0; i < 3; ++i) {
       for (int k = 0; k < 3; ++k) r(i, k) = v[4 * i + k];
-      t[i] = v[4 * i + 3];
+      t[i] = m.At(4 * i + 3).InRange(-kMaxCoordinate, kMaxCoordinate);
     }
     if (v[12] != 0 || v[13] != 0 || v[14] != 0 || v[15] != 1)
       m.Fail("last row must be [0, 0, 0, 1], got [" + Num(v[12]) + ", " + Num(v[13]) + ", " +
@@ -205,6 +232,8 @@ PinholeCamera ParseCamera(const Node& n) {
     const auto v = k.Numbers(9);
     if (!(v[0] > 0)) k.At(0).Fail("fx must be > 0, got " + Num(v[0]));
     if (!(v[4] > 0)) k.At(4).Fail("fy must be > 0, got " + Num(v[4]));
+    for (int i : {0, 4}) k.At(i).InRange(kMinFocal, kMaxFocal);            // fx, fy
+    for (int i : {2, 5}) k.At(i).InRange(-kMaxPrincipal, kMaxPrincipal);  // cx, cy
     if (v[1] != 0) k.At(1).Fail("skew must be 0, got " + Num(v[1]));
     if (v[3] != 0 || v[6] != 0 || v[7] != 0 || v[8] != 1)
       k.Fail("expected [fx, 0, cx, 0, fy, cy, 0, 0, 1]");
@@ -214,10 +243,16 @@ PinholeCamera ParseCamera(const Node& n) {
   } else if (has_f) {
     for (const char* key : {"fx", "fy", "cx", "cy"}) n.Require(key);
     Eigen::Matrix3d km;
-    km << n["fx"].Positive(), 0, n["cx"].Double(), 0, n["fy"].Positive(), n["cy"].Double(), 0, 0, 1;
+    for (const char* key : {"fx", "fy"}) {
+      n[key].Positive();
+      n[key].InRange(kMinFocal, kMaxFocal);
+    }
+    for (const char* key : {"cx", "cy"}) n[key].InRange(-kMaxPrincipal, kMaxPrincipal);
+    km << n["fx"].Double(), 0, n["cx"].Double(), 0, n["fy"].Double(), n["cy"].Double(), 0, 0, 1;
     cam = PinholeCamera::FromK(km, width, height);
   } else {
-    const double fov = n["fov_deg"].Double(0, 180, true, true);
+    n["fov_deg"].Double(0, 180, true, true);
+    const double fov = n["fov_deg"].InRange(1e-3, 180 - 1e-3);
     cam = PinholeCamera::FromHorizontalFov(fov * M_PI / 180.0, width, height);
   }
   try {
@@ -253,7 +288,7 @@ CameraSpec ParseCameras(const Node& n) {
   if (t == "orbit") {
     n.Object({"type", "radius", "elevation_deg", "target", "jitter_deg"});
     c.mode = CameraMode::kOrbit;
-    if (n.Has("radius")) c.radius = n["radius"].Positive();
+    if (n.Has("radius")) c.radius = n["radius"].Length();
     if (n.Has("elevation_deg")) c.elevation_deg = Elevation(n["elevation_deg"]);
   } else if (t == "hemisphere") {
     n.Object({"type", "distance", "elevation_deg", "target", "jitter_deg"});
@@ -310,7 +345,10 @@ SceneSpec ParseSceneSpecJson(const json& spec, const fs::path& base_dir,
   }
   root.Require("camera");
   s.camera = ParseCamera(root["camera"]);
-  if (root.Has("depth_scale")) s.depth_scale = root["depth_scale"].Positive();
+  if (root.Has("depth_scale")) {
+    root["depth_scale"].Positive();
+    s.depth_scale = root["depth_scale"].InRange(kMinDepthScale, kMaxDepthScale);
+  }
 
   // models
   root.Require("models");
@@ -330,7 +368,10 @@ SceneSpec ParseSceneSpecJson(const json& spec, const fs::path& base_dir,
       id.Fail("duplicate obj_id " + std::to_string(ms.obj_id) + " (also models[" +
               std::to_string(it->second) + "])");
     ms.path = m["path"].File(base_dir);
-    if (m.Has("scale")) ms.scale = m["scale"].Positive();
+    if (m.Has("scale")) {
+      m["scale"].Positive();
+      ms.scale = m["scale"].InRange(kMinScale, kMaxScale);
+    }
     if (m.Has("scannet_label")) {
       ms.scannet_label = m["scannet_label"].String();
       if (ms.scannet_label.empty()) m["scannet_label"].Fail("expected a ScanNet raw category, got \"\"");
@@ -354,7 +395,10 @@ SceneSpec ParseSceneSpecJson(const json& spec, const fs::path& base_dir,
       d.Require("path");
       DistractorSpec dspec;
       dspec.path = d["path"].File(base_dir);
-      if (d.Has("scale")) dspec.scale = d["scale"].Positive();
+      if (d.Has("scale")) {
+        d["scale"].Positive();
+        dspec.scale = d["scale"].InRange(kMinScale, kMaxScale);
+      }
       s.distractors.push_back(dspec);
     }
   }
@@ -401,7 +445,10 @@ SceneSpec ParseSceneSpecJson(const json& spec, const fs::path& base_dir,
         nd.Fail("must be 0 when no distractors are listed, got " + std::to_string(p.num_distractors));
     }
     if (n.Has("area")) p.area = n["area"].PositiveVec2();
-    if (n.Has("min_gap")) p.min_gap = n["min_gap"].NonNegative();
+    if (n.Has("min_gap")) {
+      n["min_gap"].NonNegative();
+      p.min_gap = n["min_gap"].InRange(0, kMaxCoordinate);
+    }
     if (n.Has("max_tries")) p.max_tries = n["max_tries"].Int(1, 100000000);
   }
 
@@ -426,7 +473,10 @@ SceneSpec ParseSceneSpecJson(const json& spec, const fs::path& base_dir,
       l.Object({"position", "intensity"});
       LightSpec light;
       if (l.Has("position")) light.position = l["position"].Vec3();
-      if (l.Has("intensity")) light.intensity = l["intensity"].NonNegative();
+      if (l.Has("intensity")) {
+        l["intensity"].NonNegative();
+        light.intensity = l["intensity"].InRange(0, kMaxIntensity);
+      }
       s.lights.push_back(light);
     }
   } else {
@@ -462,7 +512,7 @@ SceneSpec ParseSceneSpec(const fs::path& spec_file) {
   const std::string text = buffer.str();
   json j;
   try {
-    j = json::parse(text, nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/true);
+    j = ParseJsonStrict(text, source, /*ignore_comments=*/true);
   } catch (const json::parse_error& e) {
     const size_t end = std::min<size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
     const size_t line = 1 + std::count(text.begin(), text.begin() + end, '\n');

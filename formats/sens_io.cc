@@ -4,9 +4,12 @@
 
 #include <cmath>
 #include <cstring>
+#include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "formats/atomic_file.h"
+#include "formats/image_check.h"
 
 namespace gtforge {
 
@@ -17,6 +20,13 @@ static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, ".sens I/O copies littl
 namespace {
 
 constexpr uint64_t kFrameFixedBytes = 16 * 4 + 4 * 8;  // pose + two timestamps + two sizes
+constexpr float kSensMinDepthShift = 1e-3f, kSensMaxDepthShift = 1e6f;
+
+std::string Num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
 
 std::string ColorCompressionName(int32_t c) {
   switch (c) {
@@ -51,6 +61,28 @@ void CheckHeader(const fs::path& path, const SensHeader& h) {
     fail("colour size " + std::to_string(h.color_width) + "x" + std::to_string(h.color_height) + ", expected both > 0");
   if (h.depth_width == 0 || h.depth_height == 0)
     fail("depth size " + std::to_string(h.depth_width) + "x" + std::to_string(h.depth_height) + ", expected both > 0");
+  // Sizes beyond any sensor would overflow width * height * 2 (and Image16's int sides).
+  const std::string side = " (expected 1.." + std::to_string(kSensMaxSide) + ")";
+  if (h.color_width > kSensMaxSide || h.color_height > kSensMaxSide)
+    fail("colour size " + std::to_string(h.color_width) + "x" + std::to_string(h.color_height) + side);
+  if (h.depth_width > kSensMaxSide || h.depth_height > kSensMaxSide)
+    fail("depth size " + std::to_string(h.depth_width) + "x" + std::to_string(h.depth_height) + side);
+  if (!std::isfinite(h.depth_shift) || !(h.depth_shift >= kSensMinDepthShift && h.depth_shift <= kSensMaxDepthShift))
+    fail("depthShift " + Num(h.depth_shift) + ", expected a finite number in [" + Num(kSensMinDepthShift) + ", " +
+         Num(kSensMaxDepthShift) + "] (ScanNet: 1000, depth units per metre)");
+  const std::pair<const char*, const SensMatrix*> matrices[] = {{"intrinsic_color", &h.intrinsic_color},
+                                                                {"extrinsic_color", &h.extrinsic_color},
+                                                                {"intrinsic_depth", &h.intrinsic_depth},
+                                                                {"extrinsic_depth", &h.extrinsic_depth}};
+  for (const auto& [name, m] : matrices) {
+    for (int k = 0; k < 16; ++k)
+      if (!std::isfinite((*m)[k]))
+        fail(std::string(name) + "[" + std::to_string(k / 4) + "][" + std::to_string(k % 4) + "] is " + Num((*m)[k]) +
+             ", expected a finite number");
+  }
+  for (const auto& [name, m] : {matrices[0], matrices[2]})
+    if (!((*m)[0] > 0) || !((*m)[5] > 0))
+      fail(std::string(name) + ": fx " + Num((*m)[0]) + ", fy " + Num((*m)[5]) + ", expected both > 0");
 }
 
 }  // namespace
@@ -126,7 +158,10 @@ void SensReader::Skip(uint64_t bytes, const std::string& what) {
 }
 
 bool SensReader::Next(SensFrame& frame, SensPayload payload) {
-  if (next_frame_ >= header_.num_frames) return false;
+  if (next_frame_ >= header_.num_frames) {
+    trailing_bytes_ = size_ - pos_;
+    return false;
+  }
   const std::string at = "frame " + std::to_string(next_frame_) + ": ";
   SensFrame f;
   Read(f.camera_to_world.data(), 64, at + "camera_to_world");
@@ -155,9 +190,33 @@ bool SensReader::Next(SensFrame& frame, SensPayload payload) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Colour
+
+void CheckSensColorJpeg(const SensHeader& header, std::string_view color_bytes, bool full_decode,
+                        const std::string& what) {
+  if (!LooksLikeJpeg(color_bytes))
+    throw std::runtime_error(what + ": colour bytes are not a JPEG (expected them to start with FF D8 FF)");
+  JpegInfo info;
+  const std::string problem = JpegStructureProblem(color_bytes, &info);
+  if (!problem.empty()) throw std::runtime_error(what + ": colour JPEG is corrupt: " + problem);
+  if (static_cast<uint32_t>(info.width) != header.color_width || static_cast<uint32_t>(info.height) != header.color_height)
+    throw std::runtime_error(what + ": colour JPEG is " + std::to_string(info.width) + "x" + std::to_string(info.height) +
+                             ", the header says " + std::to_string(header.color_width) + "x" +
+                             std::to_string(header.color_height));
+  if (full_decode) {
+    const std::string decode = JpegDecodeProblem(color_bytes);
+    if (!decode.empty()) throw std::runtime_error(what + ": colour JPEG does not decode cleanly: " + decode);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
 // Depth
 
 Image16 DecodeSensDepth(const SensHeader& header, std::string_view depth_bytes, const std::string& what) {
+  if (header.depth_width == 0 || header.depth_height == 0 || header.depth_width > kSensMaxSide ||
+      header.depth_height > kSensMaxSide)
+    throw std::runtime_error(what + ": depth size " + std::to_string(header.depth_width) + "x" +
+                             std::to_string(header.depth_height) + " (expected 1.." + std::to_string(kSensMaxSide) + ")");
   Image16 depth(static_cast<int>(header.depth_width), static_cast<int>(header.depth_height), 1);
   const uint64_t expected = depth.data.size() * 2;
   const std::string size_text = std::to_string(header.depth_width) + "x" + std::to_string(header.depth_height) +

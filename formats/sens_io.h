@@ -35,7 +35,10 @@ using SensMatrix = std::array<float, 16>;  // 4x4, row-major: element (r, c) at 
 
 constexpr uint32_t kSensVersion = 4;
 constexpr int32_t kSensColorJpeg = 2;        // COMPRESSION_TYPE_COLOR: -1 unknown, 0 raw, 1 png, 2 jpeg
-constexpr int32_t kSensDepthZlibUshort = 1;  // COMPRESSION_TYPE_DEPTH: -1 unknown, 0 raw_ushort, 1 zlib_ushort, 2 occi_ushort
+constexpr int32_t kSensDepthZlibUshort = 1;
+// The largest image side a header may give (ScanNet: 1296x968 colour, 640x480 depth); larger
+// sides are corrupt headers and would overflow width * height * 2.
+constexpr uint32_t kSensMaxSide = 16384;  // COMPRESSION_TYPE_DEPTH: -1 unknown, 0 raw_ushort, 1 zlib_ushort, 2 occi_ushort
 
 SensMatrix SensIdentity();
 
@@ -69,8 +72,9 @@ enum class SensPayload { kNone, kColor, kDepth, kColorAndDepth };
 class SensReader {
  public:
   // Opens `path` and reads the header. Throws on a missing file, version != 4, an unsupported
-  // compression type, a zero image size, or a header that the file is too short to hold
-  // (including numFrames frames of at least their fixed 96 bytes).
+  // compression type, an image side of 0 or above kSensMaxSide, a depthShift that is not a finite
+  // number in [0.001, 1e6], a non-finite intrinsic / extrinsic entry or fx, fy <= 0, or a header
+  // that the file is too short to hold (including numFrames frames of at least their fixed 96 bytes).
   explicit SensReader(const std::filesystem::path& path);
 
   const SensHeader& header() const { return header_; }
@@ -82,6 +86,9 @@ class SensReader {
   // parts not asked for are left empty and skipped. Throws, naming the frame, when a part runs
   // past the end of the file (checked for skipped parts too) or cannot be read.
   bool Next(SensFrame& frame, SensPayload payload = SensPayload::kColorAndDepth);
+  // After Next() returned false: the bytes after the last frame (0 for a well-formed file;
+  // more means garbage or frames that numFrames does not count, which callers should report).
+  uint64_t trailing_bytes() const { return trailing_bytes_; }
 
  private:
   void Read(void* out, uint64_t bytes, const std::string& what);
@@ -90,9 +97,15 @@ class SensReader {
 
   std::filesystem::path path_;
   std::ifstream in_;
-  uint64_t size_ = 0, pos_ = 0, next_frame_ = 0;
+  uint64_t size_ = 0, pos_ = 0, next_frame_ = 0, trailing_bytes_ = 0;
   SensHeader header_;
 };
+
+// Checks one frame's colour bytes: a JPEG whose marker structure is complete through EOI and whose
+// frame header is colorWidth x colorHeight; with `full_decode`, also a complete libjpeg decode
+// without warnings (formats/image_check.h). Throws "<what>: colour bytes ..." otherwise.
+void CheckSensColorJpeg(const SensHeader& header, std::string_view color_bytes, bool full_decode,
+                        const std::string& what);
 
 // depth_bytes (one frame's zlib stream) -> a depth_width x depth_height single-channel image.
 // Throws "<what>: depth ..." when the stream is corrupt or does not inflate to exactly

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "libdata/parallel.h"
+#include "render/ray_check.h"
 #include "render/ray_scene_impl.h"
 
 namespace gtforge {
@@ -12,6 +13,7 @@ namespace gtforge {
 int64_t TraceRawPrimaryRays(const RayScene& scene, const PinholeCamera& camera,
                             const Rigid3& cam_from_world, int threads) {
   constexpr int kTile = 16;
+  CheckCameraRays(camera, cam_from_world);
   const int W = camera.width, H = camera.height;
   const Rigid3 world_from_cam = Inverse(cam_from_world);
   const Eigen::Vector3f org = world_from_cam.translation.cast<float>();

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "render/embree_handles.h"
+#include "render/ray_check.h"
 #include "render/ray_scene.h"
 
 namespace gtforge {
@@ -35,6 +36,7 @@ embree::Scene BuildInstanceScene(RTCDevice device, const std::vector<embree::Sce
 // ones: Debian's Embree is built with ray masks), with no hit recorded yet.
 inline RTCRay MakeRay(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float tnear,
                       float tfar) {
+  CheckRay(origin, direction, tnear, tfar, "ray query");
   RTCRay ray;
   ray.org_x = origin.x();
   ray.org_y = origin.y();

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "libdata/parallel.h"
+#include "render/ray_check.h"
 #include "render/ray_scene_impl.h"
 
 namespace gtforge {
@@ -153,6 +154,7 @@ void StoreRgb(Image8& rgb, int x, int y, const Eigen::Vector3f& c) {
 FrameBuffers RenderFrame(const RayScene& scene, const PinholeCamera& camera,
                          const Rigid3& cam_from_world, const RenderOptions& opt) {
   camera.Check();
+  CheckCameraRays(camera, cam_from_world);
   const int W = camera.width, H = camera.height, S = std::max(1, opt.supersample);
   FrameBuffers out;
   out.depth = ImageF(W, H, 1, 0.f);
@@ -217,6 +219,7 @@ Silhouette RenderSilhouette(const RayScene& scene, const PinholeCamera& camera,
                             const Rigid3& cam_from_world, int threads) {
   camera.Check();
   const int W = camera.width, H = camera.height;
+  CheckCameraRays(camera, cam_from_world, -W - 0.5, 2 * W - 0.5, -H - 0.5, 2 * H - 0.5);  // the 3W x 3H canvas
   // Canvas bounds [x_lo, x_hi) x [y_lo, y_hi), shrunk to the projected bbox of the vertices
   // when the whole object is in front of the camera.
   int x_lo = -W, x_hi = 2 * W, y_lo = -H, y_hi = 2 * H;

@@ -2,8 +2,31 @@
 
 #include <exception>
 #include <iostream>
+#include <new>
+#include <string>
 
 namespace gtforge {
+
+namespace {
+
+// An error is one line: a library's multi-line text (OpenCV's "OpenCV(4.6.0) /build/...: error:
+// (-215:Assertion failed) ... in function ..." block) is joined with "; ".
+std::string OneLine(const std::string& what) {
+  std::string out;
+  for (char c : what) {
+    if (c == '\n' || c == '\r') {
+      while (!out.empty() && out.back() == ' ') out.pop_back();
+      const bool after_separator = out.size() >= 2 && out.compare(out.size() - 2, 2, "; ") == 0;
+      if (!out.empty() && !after_separator) out += "; ";
+    } else {
+      out += c;
+    }
+  }
+  while (!out.empty() && (out.back() == ' ' || out.back() == ';')) out.pop_back();
+  return out;
+}
+
+}  // namespace
 
 int RunCli(int argc, char** argv) {
   CLI::App app{"gtforge: forges ground truth for 3D vision (BOP datasets, fruxels, ScanNet, ArUco).\n"
@@ -25,8 +48,11 @@ int RunCli(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "gtforge: error: out of memory\n";
+    return 1;
   } catch (const std::exception& e) {
-    std::cerr << "gtforge: error: " << e.what() << "\n";
+    std::cerr << "gtforge: error: " << OneLine(e.what()) << "\n";
     return 1;
   }
   return exit_code;

@@ -16,6 +16,7 @@
 #include "formats/bop_io.h"
 #include "formats/dataset_paths.h"
 #include "formats/image_io.h"
+#include "formats/json_error.h"
 #include "formats/mesh_io.h"
 #include "formats/ply_writer.h"
 #include "formats/sixd_io.h"
@@ -63,7 +64,7 @@ nlohmann::json GtInfoRecord(const std::vector<GtInfo>& infos) {
 }
 
 std::vector<GtInfo> ReadGtInfoRecord(const fs::path& path) {
-  const nlohmann::json j = nlohmann::json::parse(ReadFileBytes(path));
+  const nlohmann::json j = ParseJsonFile(path);
   std::vector<GtInfo> out;
   for (const auto& e : j) {
     GtInfo g;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <iostream>
 #include <memory>
 #include <set>
 #include <stdexcept>
@@ -83,6 +84,7 @@ int RunEvalDet(const EvalDetArgs& a) {
   const fs::path out(a.output);
   std::vector<fs::path> outputs = {out / "metrics.json", out / "metrics.csv"};
   std::set<std::string> tags;
+  if (a.iou.empty()) throw CLI::ValidationError("--iou", "expected at least one threshold in [0, 1)");
   for (double t : a.iou) {
     if (!(t >= 0 && t < 1)) throw CLI::ValidationError("--iou", "thresholds must be in [0, 1), got " + std::to_string(t));
     if (!tags.insert(ThresholdTag(t)).second)
@@ -93,8 +95,10 @@ int RunEvalDet(const EvalDetArgs& a) {
     for (const fs::path& p : outputs)
       if (fs::exists(p)) throw std::runtime_error(p.string() + " exists (pass --overwrite to replace it)");
   const DetIntLabels labels = a.labels == "nyu40" ? DetIntLabels::kNyu40 : DetIntLabels::kClassIndex;
-  const DetGroundTruth gt = ReadDetGroundTruth(a.gt, labels);
-  const auto pred = ReadDetPredictions(a.pred, labels);
+  std::vector<std::string> warnings;
+  const DetGroundTruth gt = ReadDetGroundTruth(a.gt, labels, &warnings);
+  const auto pred = ReadDetPredictions(a.pred, labels, &warnings);
+  for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
   const std::vector<DetEvalScene> scenes = JoinDetScenes(gt, pred);
   size_t n_gt = 0, n_pred = 0, scenes_without_pred = 0;
   for (const DetEvalScene& s : scenes) {
@@ -156,7 +160,13 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
   det->add_option("--gt", a->gt, "folder of {scene}_bbox.npy (VoteNet/mmdet3d layout) or a JSON file")->required();
   det->add_option("--pred", a->pred, "JSON file {scene: [{bbox, label, score}]} or folder of {scene}.json")->required();
   det->add_option("-o,--output", a->output, "folder for metrics.json, metrics.csv, pr_curve_iou*.png")->required();
-  det->add_option("--iou", a->iou, "IoU thresholds, comma separated (default 0.25,0.5)")->delimiter(',');
+  det->add_option("--iou", a->iou, "IoU thresholds, comma separated (default 0.25,0.5)")
+      ->delimiter(',')
+      ->check(CLI::Validator(
+          [](std::string& v) {  // CLI11 reads an empty value as 0: `--iou ""` would run at IoU 0
+            return v.empty() ? std::string("expected a threshold in [0, 1), got an empty value") : std::string();
+          },
+          "THRESHOLD"));
   det->add_option("--labels", a->labels, "meaning of integer JSON labels: class (index 0..17) or nyu40")
       ->check(CLI::IsMember({"class", "nyu40"}));
   det->add_option("-j,--threads", a->threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);

@@ -11,6 +11,7 @@
 #include "formats/bop_io.h"
 #include "formats/fruxel_sheet.h"
 #include "formats/image_io.h"
+#include "formats/json_error.h"
 #include "formats/npy.h"
 #include "formats/npz.h"
 #include "libdata/fruxel_convert.h"
@@ -59,7 +60,7 @@ SceneMeta FindSceneMeta(const fs::path& file) {
   if (file.parent_path().filename() != "fruxel" || !fs::exists(scene / "scene_fruxel.json")) return m;
   m.found = true;
   try {
-    m.fruxel = nlohmann::json::parse(ReadFileBytes(scene / "scene_fruxel.json"));
+    m.fruxel = ParseJsonFile(scene / "scene_fruxel.json");
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error((scene / "scene_fruxel.json").string() + ": " + e.what());
   }

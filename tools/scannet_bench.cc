@@ -21,6 +21,7 @@
 
 #include "formats/atomic_file.h"
 #include "formats/image_io.h"
+#include "formats/json_error.h"
 #include "formats/scannet_io.h"
 #include "formats/sens_io.h"
 #include "libdata/parallel.h"
@@ -248,8 +249,7 @@ void CopyColourFloor(const fs::path& sens, const std::vector<FrameSpan>& frames,
 }
 
 std::vector<int> ExportedFrames(const fs::path& scene_dir) {
-  std::ifstream in(scene_dir / "index.json");
-  const nlohmann::json j = nlohmann::json::parse(in);
+  const nlohmann::json j = ParseJsonFile(scene_dir / "index.json");
   std::vector<int> v;
   for (const auto& im : j["images"]) v.push_back(im["sens_frame"].get<int>());
   return v;

@@ -50,6 +50,8 @@ struct ScenePlan {
   std::vector<ChosenFrame> chosen;  // ascending .sens index; output image i is chosen[i]
   std::array<double, 16> axis_align{};
   std::string axis_align_note;  // empty when the meta file has an axisAlignment
+  std::string trailing_note;    // bytes after the last frame: said as a warning
+  bool full_jpeg_decode = false;
 };
 
 std::string FrameName(size_t i, const char* ext) {
@@ -74,9 +76,10 @@ nlohmann::json MatrixJson(const SensMatrix& m) { return std::vector<double>(m.be
 
 // Pass 1: every frame's pose (payloads skipped; a truncated file fails here, before any output),
 // then the chosen frames; and the scan's axis alignment.
-ScenePlan PlanScene(const ScannetScanFolder& scan, const FrameRule& rule) {
+ScenePlan PlanScene(const ScannetScanFolder& scan, const FrameRule& rule, bool full_jpeg_decode) {
   ScenePlan plan;
   plan.scan = scan;
+  plan.full_jpeg_decode = full_jpeg_decode;
   plan.sens = scan.folder / (scan.scene + ".sens");
   SensReader reader(plan.sens);
   plan.header = reader.header();
@@ -91,6 +94,10 @@ ScenePlan PlanScene(const ScannetScanFolder& scan, const FrameRule& rule) {
     if (rule.every > 0 && index % rule.every != 0) continue;
     candidates.push_back({index, f.camera_to_world, f.timestamp_color, f.timestamp_depth});
   }
+  if (reader.trailing_bytes() > 0)
+    plan.trailing_note = plan.sens.string() + ": " + std::to_string(reader.trailing_bytes()) +
+                         " bytes after the last of the header's " + std::to_string(plan.header.num_frames) +
+                         " frames are ignored (garbage, or frames numFrames does not count)";
   if (rule.every == 0 && rule.frames > 0 && rule.frames < candidates.size()) {
     Random rng = Random::For({rule.seed, NameKey(scan.scene)});
     std::vector<uint32_t> pick = RandomSubset(candidates.size(), rule.frames, rng);
@@ -162,10 +169,8 @@ struct PendingFrame {
 
 void WriteFrame(const ScenePlan& plan, const fs::path& dir, const PendingFrame& p, bool depth) {
   const std::string& jpeg = p.frame.color_bytes;
-  if (jpeg.size() < 3 || static_cast<unsigned char>(jpeg[0]) != 0xFF || static_cast<unsigned char>(jpeg[1]) != 0xD8 ||
-      static_cast<unsigned char>(jpeg[2]) != 0xFF)
-    throw std::runtime_error(plan.sens.string() + ": frame " + std::to_string(p.sens_index) +
-                             ": colour bytes are not a JPEG (expected them to start with FF D8 FF)");
+  CheckSensColorJpeg(plan.header, jpeg, plan.full_jpeg_decode,
+                     plan.sens.string() + ": frame " + std::to_string(p.sens_index));
   WriteFileAtomic(dir / FrameName(p.out_index, ".jpg"), jpeg);
   WriteFileAtomic(dir / FrameName(p.out_index, ".txt"), MatrixText(p.frame.camera_to_world));
   if (depth) {
@@ -236,7 +241,7 @@ void AddScannetImagesCommand(CLI::App& scannet, int& exit_code) {
     ScannetScanArgs scans;
     std::string output;
     FrameRule rule;
-    bool depth = false, overwrite = false, quiet = false;
+    bool depth = false, overwrite = false, quiet = false, decode_jpeg = false;
     int threads = DefaultThreadCount();
   };
   auto args = std::make_shared<Args>();
@@ -248,6 +253,9 @@ void AddScannetImagesCommand(CLI::App& scannet, int& exit_code) {
       ->check(CLI::PositiveNumber)
       ->excludes(frames)
       ->excludes(seed);
+  cmd->add_flag("--decode-jpeg", args->decode_jpeg,
+                "decode every exported JPEG fully, any libjpeg warning an error (default: check each JPEG's "
+                "marker structure through to EOI, which catches truncation but not damaged pixel data)");
   cmd->add_flag("--depth", args->depth, "also write {i:05d}.png depth (uint16, depth_shift units)");
   cmd->add_option("-j,--threads", args->threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
   cmd->add_flag("--overwrite", args->overwrite, "replace existing scene folders");
@@ -264,7 +272,7 @@ void AddScannetImagesCommand(CLI::App& scannet, int& exit_code) {
     const int inner = std::max(1, a.threads / outer);
 
     std::vector<ScenePlan> plans(scans.size());
-    ParallelFor(static_cast<int>(scans.size()), outer, [&](int i) { plans[i] = PlanScene(scans[i], a.rule); });
+    ParallelFor(static_cast<int>(scans.size()), outer, [&](int i) { plans[i] = PlanScene(scans[i], a.rule, a.decode_jpeg); });
     size_t total = 0;
     for (const ScenePlan& p : plans) total += p.chosen.size();
 
@@ -300,6 +308,7 @@ void AddScannetImagesCommand(CLI::App& scannet, int& exit_code) {
     for (const ScenePlan& p : plans) {
       invalid += p.invalid_poses;
       if (!p.axis_align_note.empty()) std::cerr << "note: " << p.scan.scene << ": " << p.axis_align_note << "\n";
+      if (!p.trailing_note.empty()) std::cerr << "warning: " << p.trailing_note << "\n";
     }
     std::printf("wrote %s: %zu scene(s), %zu image(s)%s; %llu frame(s) with invalid poses dropped\n",
                 out.string().c_str(), plans.size(), total, a.depth ? " with depth" : "",
