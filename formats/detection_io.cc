@@ -79,7 +79,7 @@ struct UnknownKeys {
     for (const auto& [key, child] : box.Items()) {
       if (std::find(known.begin(), known.end(), key) != known.end()) continue;
       auto& k = keys[key];
-      if (k.first++ == 0) k.second = child.Where();
+      if (k.first++ == 0) k.second = child.Where().substr(child.source().size() + 2);  // the key path
     }
   }
   // "<file>: ignored unknown key(s) in prediction boxes: "scores" (12 boxes, first at <path>); expected bbox, label, score"
