@@ -11,6 +11,7 @@
 #include <opencv2/core/utils/logger.hpp>
 
 #include <csetjmp>
+#include <cstdlib>
 #include <cstdint>
 #include <cstring>
 #include <mutex>
@@ -169,7 +170,14 @@ std::string JpegDecodeProblem(std::string_view bytes) {
 
 void QuietOpenCvLogging() {
   static std::once_flag once;
-  std::call_once(once, [] { cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR); });
+  std::call_once(once, [] {
+    // OpenCV logs backend failures at ERROR level ("[ERROR:0@0.04] ... VIDEOIO(GSTREAMER): raised
+    // OpenCV exception: ..."): gtforge reports its own one-line error instead.
+    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+    // FFmpeg's own lines ("[mov,mp4,...] moov atom not found"): OpenCV reads this when its FFmpeg
+    // backend starts (-8 = AV_LOG_QUIET). A value the user set is kept.
+    setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", /*overwrite=*/0);
+  });
 }
 
 }  // namespace gtforge

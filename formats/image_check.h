@@ -36,9 +36,10 @@ bool LooksLikePng(std::string_view bytes);
 // fit and whose CRCs match, at least one IDAT, and IEND; else what is wrong.
 std::string PngStructureProblem(std::string_view bytes);
 
-// Sets OpenCV's log level to errors-only, once: its warnings ("[ WARN:0@0.1] global cap_gstreamer.cpp
-// ... GStreamer warning: ...", imgcodecs notes) would otherwise leak onto stderr beside gtforge's
-// one-line errors. Called by the image and video readers before they use OpenCV.
+// Silences OpenCV's logging and its FFmpeg backend's, once: their lines ("[ERROR:0@0.04] ...
+// VIDEOIO(GSTREAMER): raised OpenCV exception: ...", "[mov,mp4,...] moov atom not found") would
+// otherwise leak onto stderr beside gtforge's one-line errors. Called by the image and video
+// readers before they use OpenCV; gtforge reports every failure itself.
 void QuietOpenCvLogging();
 
 }  // namespace gtforge
