@@ -530,6 +530,24 @@ TEST(BadInputImages, ArucoTrackRejectsATruncatedJpeg) {
   EXPECT_FALSE(fs::exists(dir / "t.json"));
 }
 
+TEST(BadInputImages, AVideoNoBackendCanOpenIsOneLineWithoutOpenCvOrFfmpegNoise) {
+  TempDir dir;
+  WriteFileAtomic(dir / "fake.mp4", "not a video\n");
+  std::string noise(5000, '\0');
+  for (size_t i = 0; i < noise.size(); ++i) noise[i] = static_cast<char>((i * 2654435761u) >> 13);
+  WriteFileAtomic(dir / "noise.avi", noise);
+  WriteFileAtomic(dir / "camera.json", R"({"K": [60, 0, 31.5, 0, 60, 23.5, 0, 0, 1], "width": 64, "height": 48})");
+  for (const char* video : {"fake.mp4", "noise.avi"}) {
+    SCOPED_TRACE(video);
+    const auto r = RunGtforge("aruco track " + Q(dir / video) + " --camera " + Q(dir / "camera.json") + " --board " +
+                              Q(testing::SourceDir() / "samples" / "aruco" / "board.json") + " -o " +
+                              Q(dir / "t.json") + " -q");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    ExpectHas(r.output, (dir / video).string() + ": cannot open as a video");
+    EXPECT_EQ(Lines(r.output), 1) << r.output;  // was [ERROR:0@...] GStreamer / "moov atom not found" lines
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // NPY: shapes from the header do not overflow or allocate.
 
