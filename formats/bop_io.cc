@@ -1,6 +1,7 @@
 #include "formats/bop_io.h"
 
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
@@ -393,6 +394,8 @@ std::vector<BopPoseResult> ReadBopResults(const fs::path& path) {
         if (end == tok.c_str() || *end != '\0' || errno == ERANGE) {
           throw std::runtime_error(where + ": " + name + ": \"" + tok + "\" is not a number");
         }
+        if (!std::isfinite(d))  // strtod reads "nan" and "inf"
+          throw std::runtime_error(where + ": " + name + ": \"" + tok + "\" is not a finite number");
         v.push_back(d);
       }
       if (v.size() != n) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "formats/atomic_file.h"
+#include "formats/bop_io.h"
 #include "formats/detection_io.h"
 #include "formats/image_check.h"
 #include "formats/image_io.h"
@@ -546,6 +547,19 @@ TEST(BadInputImages, AVideoNoBackendCanOpenIsOneLineWithoutOpenCvOrFfmpegNoise) 
     ExpectHas(r.output, (dir / video).string() + ": cannot open as a video");
     EXPECT_EQ(Lines(r.output), 1) << r.output;  // was [ERROR:0@...] GStreamer / "moov atom not found" lines
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// BOP pose results CSV: strtod reads "nan" and "inf", which are not poses.
+
+TEST(BadInputBop, NonFiniteNumbersInPoseResultsAreRejected) {
+  TempDir dir;
+  WriteFileAtomic(dir / "r.csv", "scene_id,im_id,obj_id,score,R,t,time\n1,2,3,0.5,1 0 0 0 1 0 0 0 1,0 nan 100,-1\n");
+  EXPECT_EQ(ErrorOf([&] { ReadBopResults(dir / "r.csv"); }),
+            (dir / "r.csv").string() + ":2: t: \"nan\" is not a finite number");
+  WriteFileAtomic(dir / "r.csv", "1,2,3,inf,1 0 0 0 1 0 0 0 1,0 0 100,-1\n");
+  EXPECT_EQ(ErrorOf([&] { ReadBopResults(dir / "r.csv"); }),
+            (dir / "r.csv").string() + ":1: score: \"inf\" is not a finite number");
 }
 
 // ---------------------------------------------------------------------------------------------
