@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <new>
 #include <sstream>
 #include <stdexcept>
 
@@ -47,10 +48,16 @@ void WriteFileAtomic(const fs::path& path, std::string_view bytes) {
 std::string ReadFileBytes(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path.string() + ": cannot open for reading");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw std::runtime_error(path.string() + ": read failed");
-  return ss.str();
+  try {
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    if (in.bad()) throw std::runtime_error(path.string() + ": read failed");
+    return ss.str();
+  } catch (const std::bad_alloc&) {
+    throw std::runtime_error(path.string() + ": out of memory reading the file");
+  } catch (const std::length_error&) {
+    throw std::runtime_error(path.string() + ": too large to read into memory");
+  }
 }
 
 }  // namespace gtforge
