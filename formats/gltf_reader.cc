@@ -7,6 +7,8 @@
 #include <map>
 #include <stdexcept>
 
+#include "formats/atomic_file.h"
+#include "formats/json_error.h"
 #include "formats/mesh_io_internal.h"
 
 // Trap on this platform: Debian's libdraco.so.7 (loaded with assimp) exports its own, different
@@ -172,8 +174,13 @@ class GltfReader {
     const size_t n = pos.size() / 3;
     const Eigen::Matrix3d lin = world.topLeftCorner<3, 3>();
     const Eigen::Vector3d t = world.topRightCorner<3, 1>();
-    for (size_t i = 0; i < n; ++i)
-      part.vertices.push_back((lin * Eigen::Vector3d(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]) + t).cast<float>());
+    for (size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3f v = (lin * Eigen::Vector3d(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]) + t).cast<float>();
+      if (!v.allFinite())  // NaN / Inf in the buffer, or a node transform that overflows float
+        Fail("POSITION accessor " + std::to_string(pos_it->second) + ": vertex " + std::to_string(i) +
+             " is not finite (NaN or Inf, after the node transform)");
+      part.vertices.push_back(v);
+    }
 
     std::vector<uint32_t> idx;
     if (prim.indices >= 0) idx = ReadIndices(prim.indices);
@@ -252,6 +259,27 @@ class GltfReader {
   std::map<std::string, std::shared_ptr<const Image8>> cache_;
 };
 
+// tinygltf parses the JSON with its own copy of nlohmann, which keeps the last of duplicate keys:
+// the JSON goes through gtforge's strict parser first (duplicate keys, number overflow). A .glb's
+// JSON is its first chunk (12-byte header, then chunk length, type "JSON", data). Syntax errors and
+// other structure are left to tinygltf's own messages.
+void CheckGltfJson(const std::filesystem::path& path, bool binary) {
+  const std::string bytes = ReadFileBytes(path);
+  std::string_view json_text = bytes;
+  if (binary) {
+    if (bytes.size() < 20 || bytes.compare(0, 4, "glTF") != 0 || bytes.compare(16, 4, "JSON") != 0) return;
+    uint32_t len = 0;
+    std::memcpy(&len, bytes.data() + 12, 4);
+    if (len > bytes.size() - 20) return;
+    json_text = std::string_view(bytes).substr(20, len);
+  }
+  try {
+    ParseJsonStrict(json_text, path.string());
+  } catch (const nlohmann::json::parse_error&) {
+    // tinygltf reports syntax errors
+  }
+}
+
 }  // namespace
 
 std::vector<MeshPart> ReadGltfParts(const std::filesystem::path& path, std::vector<std::string>& warnings) {
@@ -262,6 +290,7 @@ std::vector<MeshPart> ReadGltfParts(const std::filesystem::path& path, std::vect
   std::string err, warn;
   std::string ext = path.extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  CheckGltfJson(path, ext == ".glb");
   const bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&model, &err, &warn, who)
                                 : loader.LoadASCIIFromFile(&model, &err, &warn, who);
   if (!ok) {

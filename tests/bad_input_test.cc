@@ -17,6 +17,7 @@
 #include "formats/image_check.h"
 #include "formats/image_io.h"
 #include "formats/json_error.h"
+#include "formats/mesh_io.h"
 #include "formats/npy.h"
 #include "formats/ply_reader.h"
 #include "formats/scannet_io.h"
@@ -260,6 +261,48 @@ TEST(BadInputPly, HugeCountsAreCheckedAgainstTheFileSizeBeforeAllocating) {
   WriteFileAtomic(dir / "big_ascii.ply", ascii);
   msg = ErrorOf([&] { ReadPlyData(dir / "big_ascii.ply"); });
   ExpectHas(msg, (dir / "big_ascii.ply").string() + ": header: element 'vertex' 4000000000 rows");
+}
+
+std::string Base64(const std::string& in) {
+  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (size_t i = 0; i < in.size(); i += 3) {
+    uint32_t v = static_cast<unsigned char>(in[i]) << 16;
+    if (i + 1 < in.size()) v |= static_cast<unsigned char>(in[i + 1]) << 8;
+    if (i + 2 < in.size()) v |= static_cast<unsigned char>(in[i + 2]);
+    out += k[(v >> 18) & 63];
+    out += k[(v >> 12) & 63];
+    out += i + 1 < in.size() ? k[(v >> 6) & 63] : '=';
+    out += i + 2 < in.size() ? k[v & 63] : '=';
+  }
+  return out;
+}
+
+// A one-triangle glTF whose vertex 1 has y = `y`; `extra` goes into the top-level object.
+std::string TriangleGltf(float y, const std::string& extra = "") {
+  const float v[9] = {0, 0, 0, 1, y, 0, 0, 1, 0};
+  const std::string buf(reinterpret_cast<const char*>(v), sizeof v);
+  return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],)" + extra +
+         R"("meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+    "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,)" + Base64(buf) + R"("}],
+    "bufferViews": [{"buffer": 0, "byteLength": 36}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                   "min": [0, 0, 0], "max": [1, 1, 0]}]})";
+}
+
+TEST(BadInputMesh, GltfNonFiniteVertexAndDuplicateKeysAreRejected) {
+  TempDir dir;
+  WriteFileAtomic(dir / "ok.gltf", TriangleGltf(0.f));
+  EXPECT_EQ(ErrorOf([&] { LoadMesh(dir / "ok.gltf", 1.0); }), "");
+  WriteFileAtomic(dir / "nan.gltf", TriangleGltf(std::numeric_limits<float>::quiet_NaN()));
+  EXPECT_EQ(ErrorOf([&] { LoadMesh(dir / "nan.gltf", 1.0); }),
+            (dir / "nan.gltf").string() + ": POSITION accessor 0: vertex 1 is not finite (NaN or Inf, after the node transform)");
+  WriteFileAtomic(dir / "dup.gltf", TriangleGltf(0.f, R"("scene": 0,)"));
+  EXPECT_EQ(ErrorOf([&] { LoadMesh(dir / "dup.gltf", 1.0); }).rfind((dir / "dup.gltf").string() + ": duplicate key \"scene\"", 0),
+            0u);
+  // A scale that overflows float is caught after scaling.
+  WriteFileAtomic(dir / "big.gltf", TriangleGltf(3e38f));
+  EXPECT_NE(ErrorOf([&] { LoadMesh(dir / "big.gltf", 10.0); }).find("vertex 1 times scale"), std::string::npos);
 }
 
 // ---------------------------------------------------------------------------------------------
