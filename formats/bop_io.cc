@@ -17,6 +17,10 @@ using nlohmann::json;
 namespace {
 
 constexpr double kMmPerM = 1000.0;
+// Ranges of the camera numbers that reach rays and depth conversions (as the scene spec checks).
+constexpr double kMinFocal = 1e-2, kMaxFocal = 1e7;            // pixels
+constexpr double kMaxPrincipal = 1e6;                          // pixels
+constexpr double kMinDepthScale = 1e-3, kMaxDepthScale = 1e3;  // mm per depth PNG unit
 
 json Mat4Json(const Eigen::Matrix4d& m) {
   json a = json::array();
@@ -125,13 +129,14 @@ BopCamera ReadBopCamera(const fs::path& path) {
 
 BopCamera ReadCameraFields(const JsonRef& root) {
   BopCamera out;
-  out.camera.cx = root["cx"].Number();
-  out.camera.cy = root["cy"].Number();
-  out.camera.fx = root["fx"].Number();
-  out.camera.fy = root["fy"].Number();
+  out.camera.cx = root["cx"].NumberIn(-kMaxPrincipal, kMaxPrincipal);
+  out.camera.cy = root["cy"].NumberIn(-kMaxPrincipal, kMaxPrincipal);
+  out.camera.fx = root["fx"].NumberIn(kMinFocal, kMaxFocal);
+  out.camera.fy = root["fy"].NumberIn(kMinFocal, kMaxFocal);
   out.camera.width = root["width"].Int();
   out.camera.height = root["height"].Int();
-  if (auto d = root.Find("depth_scale")) out.depth_scale = d->Number();  // optional in bop_toolkit
+  if (auto d = root.Find("depth_scale"))  // optional in bop_toolkit
+    out.depth_scale = d->NumberIn(kMinDepthScale, kMaxDepthScale);
   return out;
 }
 
@@ -154,7 +159,12 @@ std::map<int, FrameCamera> ReadSceneCamera(const fs::path& path) {
   ForEachId(JsonRef(doc, path.string()), "(im_id)", [&](int im_id, const JsonRef& e) {
     FrameCamera f;
     f.K = ReadMat3(e["cam_K"]);
-    f.depth_scale = e["depth_scale"].Number();
+    const JsonRef k = e["cam_K"];  // fx, fy and cx, cy reach rays (the fruxel pass, visibility)
+    k[0].NumberIn(kMinFocal, kMaxFocal);
+    k[4].NumberIn(kMinFocal, kMaxFocal);
+    k[2].NumberIn(-kMaxPrincipal, kMaxPrincipal);
+    k[5].NumberIn(-kMaxPrincipal, kMaxPrincipal);
+    f.depth_scale = e["depth_scale"].NumberIn(kMinDepthScale, kMaxDepthScale);
     const auto r = e.Find("cam_R_w2c");
     const auto t = e.Find("cam_t_w2c");
     if (r.has_value() != t.has_value()) e.Fail("cam_R_w2c and cam_t_w2c must come together");

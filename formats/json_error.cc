@@ -6,6 +6,7 @@
 #include <limits>
 #include <new>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include "formats/atomic_file.h"
@@ -194,6 +195,19 @@ std::vector<std::pair<std::string, JsonRef>> JsonRef::Items() const {
 double JsonRef::Number() const {
   if (!value_->is_number()) Fail("expected a number, got " + TypeName());
   return value_->get<double>();
+}
+
+double JsonRef::NumberIn(double lo, double hi) const {
+  const double v = Number();
+  if (!(v >= lo && v <= hi)) {
+    const auto text = [](double d) {
+      std::ostringstream os;
+      os << d;
+      return os.str();
+    };
+    Fail("expected a finite number in [" + text(lo) + ", " + text(hi) + "], got " + text(v));
+  }
+  return v;
 }
 
 int JsonRef::Int() const {

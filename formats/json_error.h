@@ -59,6 +59,8 @@ class JsonRef {
   std::vector<std::pair<std::string, JsonRef>> Items() const;
 
   double Number() const;       // any JSON number
+  // A number in [lo, hi]; else fails "expected a finite number in [lo, hi], got v".
+  double NumberIn(double lo, double hi) const;
   int Int() const;             // a JSON integer that fits in int
   bool Bool() const;
   std::string String() const;

@@ -605,6 +605,20 @@ TEST(BadInputBop, NonFiniteNumbersInPoseResultsAreRejected) {
             (dir / "r.csv").string() + ":1: score: \"inf\" is not a finite number");
 }
 
+TEST(BadInputBop, CameraNumbersAreRangeChecked) {
+  TempDir dir;
+  WriteFileAtomic(dir / "camera.json",
+                  R"({"cx": 1e300, "cy": 240, "fx": 572, "fy": 572, "width": 640, "height": 480, "depth_scale": 0.1})");
+  EXPECT_EQ(ErrorOf([&] { ReadBopCamera(dir / "camera.json"); }),
+            (dir / "camera.json").string() + ": cx: expected a finite number in [-1e+06, 1e+06], got 1e+300");
+  WriteFileAtomic(dir / "scene_camera.json", R"({"0": {"cam_K": [572, 0, 320, 0, 572, 240, 0, 0, 1], "depth_scale": 1e-300}})");
+  EXPECT_EQ(ErrorOf([&] { ReadSceneCamera(dir / "scene_camera.json"); }),
+            (dir / "scene_camera.json").string() + ": \"0\".depth_scale: expected a finite number in [0.001, 1000], got 1e-300");
+  WriteFileAtomic(dir / "scene_camera.json", R"({"0": {"cam_K": [1e-20, 0, 320, 0, 572, 240, 0, 0, 1], "depth_scale": 1}})");
+  EXPECT_EQ(ErrorOf([&] { ReadSceneCamera(dir / "scene_camera.json"); }),
+            (dir / "scene_camera.json").string() + ": \"0\".cam_K[0]: expected a finite number in [0.01, 1e+07], got 1e-20");
+}
+
 // ---------------------------------------------------------------------------------------------
 // NPY: shapes from the header do not overflow or allocate.
 
