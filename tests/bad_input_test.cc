@@ -19,6 +19,7 @@
 #include "formats/json_error.h"
 #include "formats/mesh_io.h"
 #include "formats/npy.h"
+#include "formats/npz.h"
 #include "formats/ply_reader.h"
 #include "formats/scannet_io.h"
 #include "formats/scene_spec_json.h"
@@ -636,6 +637,19 @@ TEST(BadInputNpy, OverflowingShapeIsRejected) {
   std::string neg = b;
   neg.replace(neg.find("4294967296, 4294967296"), 22, "-1, 7                 ");
   EXPECT_NE(ErrorOf([&] { DecodeNpy(neg, "y.npy"); }).find("y.npy: not a supported .npy file: shape"), std::string::npos);
+}
+
+TEST(BadInputNpy, NpzClaimingAnImpossibleUncompressedSizeIsRejectedBeforeAllocating) {
+  const std::string npy = EncodeNpy(NpyDtype::kU1, {4}, "abcd", 4);
+  std::string zip = EncodeNpz({{"a", npy}}, /*compress=*/true);
+  ASSERT_EQ(DecodeNpz(zip, "x.npz").size(), 1u);
+  const size_t cd = zip.find(std::string("PK\x01\x02", 4));
+  ASSERT_NE(cd, std::string::npos);
+  const uint32_t big = 0xFFFFFFF0u;  // 4 GB from a few deflate bytes
+  std::memcpy(&zip[cd + 24], &big, 4);
+  const std::string msg = ErrorOf([&] { DecodeNpz(zip, "x.npz"); });
+  EXPECT_EQ(msg.rfind("x.npz: ", 0), 0u) << msg;
+  ExpectHas(msg, "a.npy: uncompressed size 4294967280 is impossible for ");
 }
 
 // ---------------------------------------------------------------------------------------------
