@@ -80,9 +80,11 @@ void CheckHeader(const fs::path& path, const SensHeader& h) {
         fail(std::string(name) + "[" + std::to_string(k / 4) + "][" + std::to_string(k % 4) + "] is " + Num((*m)[k]) +
              ", expected a finite number");
   }
-  for (const auto& [name, m] : {matrices[0], matrices[2]})
-    if (!((*m)[0] > 0) || !((*m)[5] > 0))
-      fail(std::string(name) + ": fx " + Num((*m)[0]) + ", fy " + Num((*m)[5]) + ", expected both > 0");
+  // The colour K becomes intrinsic.txt, which multi-view detectors project with; the depth K is
+  // only passed through to index.json, so it is only required to be finite.
+  if (!(h.intrinsic_color[0] > 0) || !(h.intrinsic_color[5] > 0))
+    fail("intrinsic_color: fx " + Num(h.intrinsic_color[0]) + ", fy " + Num(h.intrinsic_color[5]) +
+         ", expected both > 0");
 }
 
 }  // namespace

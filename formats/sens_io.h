@@ -73,7 +73,7 @@ class SensReader {
  public:
   // Opens `path` and reads the header. Throws on a missing file, version != 4, an unsupported
   // compression type, an image side of 0 or above kSensMaxSide, a depthShift that is not a finite
-  // number in [0.001, 1e6], a non-finite intrinsic / extrinsic entry or fx, fy <= 0, or a header
+  // number in [0.001, 1e6], a non-finite intrinsic / extrinsic entry or a colour fx, fy <= 0, or a header
   // that the file is too short to hold (including numFrames frames of at least their fixed 96 bytes).
   explicit SensReader(const std::filesystem::path& path);
 
