@@ -5,12 +5,14 @@
 
 #include "libdata/parallel.h"
 #include "render/pinhole_packets.h"
+#include "render/ray_check.h"
 
 namespace gtforge {
 
 int64_t TraceRawPrimaryRays(const RayScene& scene, const PinholeCamera& camera,
                             const Rigid3& cam_from_world, int threads) {
   constexpr int kTile = 16;
+  CheckCameraRays(camera, cam_from_world);
   const int W = camera.width, H = camera.height;
   const WorldCamera wc(camera, cam_from_world);
   const RTCScene rtc = scene.impl().scene.get();

@@ -73,6 +73,7 @@ int RunEvalDetCommand(const EvalDetArgs& a) {
     throw CLI::ValidationError(e.what());
   }
   const EvalDetReport r = RunEvalDet(a);
+  for (const std::string& w : r.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   std::printf("ground truth: %s (%zu scenes, %zu boxes", a.gt.c_str(), r.scenes, r.gt_boxes);
   if (r.gt_ignored_boxes) std::printf(", %d boxes of other nyu40 classes ignored", r.gt_ignored_boxes);
   std::printf(")\npredictions:  %s (%zu boxes", a.pred.c_str(), r.pred_boxes);
@@ -99,7 +100,13 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
   det->add_option("--gt", a->gt, "folder of {scene}_bbox.npy (VoteNet/mmdet3d layout) or a JSON file")->required();
   det->add_option("--pred", a->pred, "JSON file {scene: [{bbox, label, score}]} or folder of {scene}.json")->required();
   det->add_option("-o,--output", a->output, "folder for metrics.json, metrics.csv, pr_curve_iou*.png")->required();
-  det->add_option("--iou", a->iou, "IoU thresholds, comma separated (default 0.25,0.5)")->delimiter(',');
+  det->add_option("--iou", a->iou, "IoU thresholds, comma separated (default 0.25,0.5)")
+      ->delimiter(',')
+      ->check(CLI::Validator(
+          [](std::string& v) {  // CLI11 reads an empty value as 0: `--iou ""` would run at IoU 0
+            return v.empty() ? std::string("expected a threshold in [0, 1), got an empty value") : std::string();
+          },
+          "THRESHOLD"));
   det->add_option("--labels", a->label_names, "meaning of integer JSON labels: class (index 0..17) or nyu40")
       ->check(CLI::IsMember({"class", "nyu40"}));
   det->add_option("-j,--threads", a->threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);

@@ -40,7 +40,7 @@ void AddScannetImagesCommand(CLI::App& scannet, int& exit_code) {
     ScannetScanArgs scans;
     std::string output;
     ScannetFrameRule rule;
-    bool depth = false, overwrite = false, quiet = false;
+    bool depth = false, overwrite = false, quiet = false, decode_jpeg = false;
     int threads = DefaultThreadCount();
   };
   auto args = std::make_shared<Args>();
@@ -52,6 +52,9 @@ void AddScannetImagesCommand(CLI::App& scannet, int& exit_code) {
       ->check(CLI::PositiveNumber)
       ->excludes(frames)
       ->excludes(seed);
+  cmd->add_flag("--decode-jpeg", args->decode_jpeg,
+                "decode every exported JPEG fully, any libjpeg warning an error (default: check each JPEG's "
+                "marker structure through to EOI, which catches truncation but not damaged pixel data)");
   cmd->add_flag("--depth", args->depth, "also write {i:05d}.png depth (uint16, depth_shift units)");
   cmd->add_option("-j,--threads", args->threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
   cmd->add_flag("--overwrite", args->overwrite, "replace scene folders gtforge wrote");
@@ -63,6 +66,7 @@ void AddScannetImagesCommand(CLI::App& scannet, int& exit_code) {
     o.output = a.output;
     o.rule = a.rule;
     o.depth = a.depth;
+    o.decode_jpeg = a.decode_jpeg;
     o.threads = a.threads;
     o.overwrite = a.overwrite;
     ProgressBar progress("scannet images", a.quiet);

@@ -22,7 +22,7 @@ std::string IouTag(double iou) {
 }
 
 void CheckEvalDetOptions(const EvalDetOptions& o) {
-  if (o.iou.empty()) throw std::invalid_argument("--iou: no threshold given");
+  if (o.iou.empty()) throw std::invalid_argument("--iou: expected at least one threshold in [0, 1)");
   std::set<std::string> tags;
   for (double t : o.iou) {
     if (!(t >= 0 && t < 1)) throw std::invalid_argument("--iou: thresholds must be in [0, 1), got " + std::to_string(t));
@@ -36,10 +36,10 @@ EvalDetReport RunEvalDet(const EvalDetOptions& a) {
   std::vector<fs::path> outputs = {"metrics.json", "metrics.csv"};  // relative to the output folder
   for (double t : a.iou) outputs.push_back("pr_curve_iou" + IouTag(t) + ".png");
   StagedParts staged(a.output, outputs, a.overwrite);  // checked now, published by Commit() at the end
-  const DetGroundTruth gt = ReadDetGroundTruth(a.gt, a.labels);
-  const auto pred = ReadDetPredictions(a.pred, a.labels);
-  const std::vector<DetEvalScene> scenes = JoinDetScenes(gt, pred);
   EvalDetReport report;
+  const DetGroundTruth gt = ReadDetGroundTruth(a.gt, a.labels, &report.warnings);
+  const auto pred = ReadDetPredictions(a.pred, a.labels, &report.warnings);
+  const std::vector<DetEvalScene> scenes = JoinDetScenes(gt, pred);
   report.scenes = scenes.size();
   report.gt_ignored_boxes = gt.ignored_boxes;
   for (const DetEvalScene& s : scenes) {

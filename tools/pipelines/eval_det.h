@@ -22,6 +22,7 @@ struct EvalDetOptions {
 
 struct EvalDetReport {
   std::vector<ThresholdDetResult> results;  // per threshold
+  std::vector<std::string> warnings;        // about the inputs (unknown keys, ...), one line each
   size_t scenes = 0, gt_boxes = 0, pred_boxes = 0, scenes_without_pred = 0;
   int gt_ignored_boxes = 0;  // GT boxes of nyu40 classes outside the 18
   size_t pr_curve_pngs = 0;

@@ -30,6 +30,9 @@ struct ScannetImagesOptions {
   std::filesystem::path output;
   ScannetFrameRule rule;
   bool depth = false;  // also {i:05d}.png, uint16 in depth_shift units
+  // Decode every exported JPEG fully (any libjpeg warning an error); by default each JPEG's
+  // marker structure is walked through to EOI, which catches truncation but not damaged pixels.
+  bool decode_jpeg = false;
   int threads = 1;
   bool overwrite = false;
 };
