@@ -62,6 +62,7 @@ TEST(RenderFruxel, BadFruxelParametersWriteNothing) {
   struct Case {
     std::string args, expect;
   };
+  // Usage errors (exit 2): options the command line cannot combine, or values the grid rejects.
   for (const Case& c : {Case{"--fruxel --fruxel-downsample 5", "does not divide the image size 128x96"},
                         Case{"--fruxel --fruxel-near 1 --fruxel-far 0.5", "less than far"},
                         Case{"--fruxel --fruxel-slices 0", "slices must be >= 1"},
@@ -70,7 +71,7 @@ TEST(RenderFruxel, BadFruxelParametersWriteNothing) {
                         Case{"--fruxel --layout sixd", "--fruxel needs --layout bop"},
                         Case{"--fruxel-slices 64", "--fruxel-slices needs --fruxel"}}) {
     const auto r = RunGtforge("render " + Q(dir / "spec.json") + " -o " + Q(dir / "out") + " -q " + c.args);
-    EXPECT_EQ(r.exit_code, 1) << c.args << ": " << r.output;
+    EXPECT_EQ(r.exit_code, 2) << c.args << ": " << r.output;
     EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.args << ": " << r.output;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << "one line: " << r.output;
     EXPECT_FALSE(fs::exists(dir / "out")) << c.args << " wrote something";

@@ -206,11 +206,11 @@ TEST(SixdIo, ErrorsNameFileLineAndKey) {
 
   WriteFileAtomic(gt, "0:\n- cam_R_m2c: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n    cam_t_m2c: [0, 0, 1]\n");
   msg = ErrorOf([&] { ReadSixdGt(gt); });
-  EXPECT_NE(msg.find("gt.yml:3: unexpected indentation"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("gt.yml:3: end of map not found"), std::string::npos) << msg;  // yaml-cpp's words
 
   WriteFileAtomic(gt, "0:\n- cam_R_m2c: [1, 0, 0\n");
   msg = ErrorOf([&] { ReadSixdGt(gt); });
-  EXPECT_NE(msg.find("gt.yml:2: unclosed"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("gt.yml:3: end of sequence flow not found"), std::string::npos) << msg;
 
   WriteFileAtomic(gt, "x1:\n- obj_id: 1\n");
   msg = ErrorOf([&] { ReadSixdGt(gt); });

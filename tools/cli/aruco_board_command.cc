@@ -62,7 +62,7 @@ void AddArucoBoardCommand(CLI::App& aruco, int& exit_code) {
     board.first_id = a->first_id;
     CheckBoard(board);
     const fs::path image_path = a->output;
-    if (image_path.extension() != ".png") throw std::runtime_error(a->output + ": the board image must be a .png");
+    if (image_path.extension() != ".png") throw UsageError(a->output + ": the board image must be a .png");
     const fs::path spec_path = a->spec.empty() ? fs::path(image_path).replace_extension(".json") : fs::path(a->spec);
     if (image_path.lexically_normal() == spec_path.lexically_normal())
       throw CLI::ValidationError("--spec", "must differ from the board image " + a->output);

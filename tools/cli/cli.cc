@@ -49,6 +49,9 @@ int RunCli(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
+  } catch (const UsageError& e) {
+    std::cerr << "gtforge: usage error: " << OneLine(e.what()) << " (see --help)\n";
+    return 2;
   } catch (const std::bad_alloc&) {
     std::cerr << "gtforge: error: out of memory\n";
     return 1;

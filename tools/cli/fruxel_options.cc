@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "tools/cli/cli.h"
+
 namespace gtforge {
 
 void AddFruxelCliOptions(CLI::App* cmd, const std::shared_ptr<FruxelCliArgs>& a, const std::string& p) {
@@ -42,11 +44,11 @@ FruxelDatasetOptions ToFruxelDatasetOptions(const FruxelCliArgs& a, const std::s
   o.npz = a.npz;
   o.open_mesh_drop = a.open_mesh == "drop";
   if (a.fraction && a.labels != "occupancy")
-    throw std::invalid_argument(p + "fraction stores occupancy fractions; it cannot go with " + p + "labels " + a.labels);
-  if (a.fraction && a.rule != "supersample") throw std::invalid_argument(p + "fraction needs " + p + "rule supersample");
-  if (o.slicer.samples < 1 || o.slicer.samples > 16) throw std::invalid_argument(p + "samples must be in [1, 16]");
-  if (a.zgan_only && a.zgan.empty()) throw std::invalid_argument(p + "zgan-only needs " + p + "zgan DIR");
-  if (a.npz && a.zgan_only) throw std::invalid_argument(p + "npz applies to the scene output, which " + p + "zgan-only turns off");
+    throw UsageError(p + "fraction stores occupancy fractions; it cannot go with " + p + "labels " + a.labels);
+  if (a.fraction && a.rule != "supersample") throw UsageError(p + "fraction needs " + p + "rule supersample");
+  if (o.slicer.samples < 1 || o.slicer.samples > 16) throw UsageError(p + "samples must be in [1, 16]");
+  if (a.zgan_only && a.zgan.empty()) throw UsageError(p + "zgan-only needs " + p + "zgan DIR");
+  if (a.npz && a.zgan_only) throw UsageError(p + "npz applies to the scene output, which " + p + "zgan-only turns off");
   return o;
 }
 

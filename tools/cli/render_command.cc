@@ -99,13 +99,17 @@ void AddRenderCommand(CLI::App& app, int& exit_code) {
     FruxelDatasetOptions fo;
     if (!args->fruxel) {
       for (const CLI::Option* opt : fruxel_group->get_options())
-        if (opt->count()) throw std::invalid_argument(opt->get_name() + " needs --fruxel");
+        if (opt->count()) throw UsageError(opt->get_name() + " needs --fruxel");
     } else {
-      if (args->layout != "bop") throw std::invalid_argument("--fruxel needs --layout bop (the fruxel pass reads BOP datasets)");
+      if (args->layout != "bop") throw UsageError("--fruxel needs --layout bop (the fruxel pass reads BOP datasets)");
       fo = ToFruxelDatasetOptions(*fruxel, "--fruxel-");
       fo.slicer.threads = args->threads;
       fo.overwrite = args->overwrite || args->resume;
-      CheckFruxelPassOfRender(fo, generator);
+      try {
+        CheckFruxelPassOfRender(fo, generator);
+      } catch (const std::invalid_argument& e) {  // a --fruxel-* value the grid cannot take
+        throw UsageError(e.what());
+      }
     }
     GeneratorOptions o;
     o.output = args->output;
