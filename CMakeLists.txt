@@ -12,6 +12,22 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(GTFORGE_WERROR "Treat warnings as errors" OFF)
 option(GTFORGE_SANITIZE "Build with ASan and UBSan" OFF)
 option(GTFORGE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(GTFORGE_FUZZ "Build only libdata, formats and the libFuzzer targets of tests/fuzz (clang; ASan+UBSan)" OFF)
+
+if(GTFORGE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT CMAKE_C_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GTFORGE_FUZZ=ON needs clang (libFuzzer): configure with "
+                        "-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ (Debian: clang, libclang-rt-14-dev)")
+  endif()
+  if(GTFORGE_SANITIZE)
+    message(FATAL_ERROR "GTFORGE_FUZZ=ON already builds with ASan+UBSan: leave GTFORGE_SANITIZE off")
+  endif()
+  # Every gtforge source of the fuzz build gets coverage instrumentation and the sanitizers;
+  # the fuzz executables add -fsanitize=fuzzer (libFuzzer's main) at link time.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Warnings per target, so third-party headers stay out of it.
 function(gtforge_warnings target)
@@ -20,7 +36,7 @@ function(gtforge_warnings target)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
   if(GTFORGE_SANITIZE)
-    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
 endfunction()
@@ -39,6 +55,10 @@ find_package(ZLIB REQUIRED)
 
 add_subdirectory(libdata)
 add_subdirectory(formats)
+if(GTFORGE_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(render)
 add_subdirectory(annotate)
 add_subdirectory(tools)

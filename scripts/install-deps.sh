@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages gtforge needs to build, test and run its demo.
+# clang + libclang-rt-14-dev are for the libFuzzer targets (scripts/fuzz.sh); ccache is optional.
 # Run as root (or with sudo). Safe to run again: apt-get skips what is installed.
 set -euo pipefail
 SUDO=""
@@ -10,6 +11,7 @@ PACKAGES=(
   libopencv-dev libopencv-contrib-dev libopenexr-dev libcgal-dev
   libcli11-dev nlohmann-json3-dev libgtest-dev
   zlib1g-dev assimp-testmodels python3-numpy
+  clang libclang-rt-14-dev ccache
 )
 missing=()
 for p in "${PACKAGES[@]}"; do
