@@ -239,12 +239,13 @@ std::vector<MeshPart> ReadPlyParts(const std::filesystem::path& path, std::vecto
     const auto& off = f->list_offsets.at(key);
     for (size_t row = 0; row < f->count; ++row) {
       for (size_t k = off[row] + 2; k < off[row + 1]; ++k) {
-        const Eigen::Vector3i tri(int(idx[off[row]]), int(idx[k - 1]), int(idx[k]));
-        for (int c = 0; c < 3; ++c) {
-          if (tri[c] < 0 || tri[c] >= static_cast<int>(v->count))
-            throw std::runtime_error(who + ": face " + std::to_string(row) + " indexes vertex " + std::to_string(tri[c]) + " of " + std::to_string(v->count));
+        // Checked as read (long long), before narrowing: an index of 2^32 must not wrap to 0.
+        const long long corner[3] = {idx[off[row]], idx[k - 1], idx[k]};
+        for (long long c : corner) {
+          if (c < 0 || c >= static_cast<long long>(v->count))
+            throw std::runtime_error(who + ": face " + std::to_string(row) + " indexes vertex " + std::to_string(c) + " of " + std::to_string(v->count));
         }
-        part.faces.push_back(tri);
+        part.faces.emplace_back(static_cast<int>(corner[0]), static_cast<int>(corner[1]), static_cast<int>(corner[2]));
       }
     }
   }

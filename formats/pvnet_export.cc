@@ -114,8 +114,9 @@ PvnetExportPlan PlanPvnetExport(const PvnetExportOptions& o) {
     if (ids.size() > 1 && !o.most_visible_of_several) { ++plan.skipped_several; continue; }
     const auto info = scene.gt_info.find(im_id);
     // Visible pixels of annotation g: px_count_visib, or the mask_visib count without gt_info.
+    const int image_id = im_id;  // C++17 lambdas cannot capture a structured binding (clang rejects it)
     auto visible_pixels = [&](int g) -> long {
-      const fs::path mask = paths.MaskVisibPath(plan.scene_dir, im_id, g);
+      const fs::path mask = paths.MaskVisibPath(plan.scene_dir, image_id, g);
       if (!fs::is_regular_file(mask)) throw std::runtime_error(mask.string() + ": missing mask_visib");
       return info != scene.gt_info.end() ? info->second.at(g).px_count_visib : CountMask(ReadPng8(mask));
     };
