@@ -1,6 +1,7 @@
 #include "formats/npy.h"
 
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 #include "formats/atomic_file.h"
@@ -80,7 +81,7 @@ NpyArray DecodeNpy(const std::string& b, const std::string& what) {
   auto fail = [&](const std::string& why) { throw std::runtime_error(what + ": not a supported .npy file: " + why); };
   if (b.size() < 10 || b.compare(0, 6, "\x93NUMPY") != 0) fail("bad magic");
   const int major = static_cast<uint8_t>(b[6]);
-  size_t len, start;
+  size_t len = 0, start = 0;
   if (major == 1) {
     len = static_cast<uint8_t>(b[8]) | (static_cast<size_t>(static_cast<uint8_t>(b[9])) << 8);
     start = 10;
@@ -111,11 +112,26 @@ NpyArray DecodeNpy(const std::string& b, const std::string& what) {
   while (pos < dims.size()) {
     while (pos < dims.size() && (dims[pos] == ' ' || dims[pos] == ',')) ++pos;
     if (pos >= dims.size()) break;
-    size_t used = 0;
-    a.shape.push_back(std::stoull(dims.substr(pos), &used));
-    pos += used;
+    size_t end = pos;
+    while (end < dims.size() && dims[end] >= '0' && dims[end] <= '9') ++end;
+    if (end == pos || end - pos > 18)  // 18 digits: fits in 64 bits without a range check
+      fail("shape (" + dims + "): expected non-negative integers below 10^18");
+    a.shape.push_back(static_cast<size_t>(std::stoull(dims.substr(pos, end - pos))));
+    pos = end;
   }
-  const size_t bytes = a.size() * NpyItemSize(a.dtype);
+  // Element count and byte size checked for overflow before they are compared with the data.
+  size_t count = 1;
+  bool zero = false, overflow = false;
+  for (size_t s : a.shape) {
+    if (s == 0) zero = true;
+    else if (count > std::numeric_limits<size_t>::max() / s) overflow = true;
+    else count *= s;
+  }
+  if (zero) count = 0;
+  if (overflow && !zero) fail("shape (" + dims + ") has more elements than any file can hold");
+  if (count > std::numeric_limits<size_t>::max() / NpyItemSize(a.dtype))
+    fail("shape (" + dims + ") needs more bytes than any file can hold");
+  const size_t bytes = count * NpyItemSize(a.dtype);
   if (b.size() - start - len != bytes)
     fail("data has " + std::to_string(b.size() - start - len) + " bytes, shape needs " + std::to_string(bytes));
   a.data = b.substr(start + len);

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 #include "formats/atomic_file.h"
@@ -158,10 +159,21 @@ bool SensReader::Next(SensFrame& frame, SensPayload payload) {
 // Depth
 
 Image16 DecodeSensDepth(const SensHeader& header, std::string_view depth_bytes, const std::string& what) {
-  Image16 depth(static_cast<int>(header.depth_width), static_cast<int>(header.depth_height), 1);
-  const uint64_t expected = depth.data.size() * 2;
-  const std::string size_text = std::to_string(header.depth_width) + "x" + std::to_string(header.depth_height) +
-                                " uint16 = " + std::to_string(expected) + " bytes";
+  // Sizes checked before allocating: w * h * 2 in 64 bits without overflow (w, h < 2^31), and no
+  // more than zlib can inflate from these bytes (deflate's best ratio is 1032:1).
+  constexpr uint64_t kMaxInflateRatio = 1032;
+  const uint64_t w = header.depth_width, h = header.depth_height;
+  if (w == 0 || h == 0 || w > 0x7fffffff || h > 0x7fffffff)
+    throw std::runtime_error(what + ": depth size " + std::to_string(w) + "x" + std::to_string(h) +
+                             " (header depthWidth x depthHeight) is not in 1..2147483647");
+  const uint64_t expected = w * h * 2;  // < 2^63
+  const std::string size_text = std::to_string(w) + "x" + std::to_string(h) + " uint16 = " + std::to_string(expected) + " bytes";
+  if (expected / kMaxInflateRatio > depth_bytes.size())
+    throw std::runtime_error(what + ": depth: " + std::to_string(depth_bytes.size()) +
+                             " compressed bytes cannot inflate to " + size_text + " (header depthWidth x depthHeight too large?)");
+  if (expected > static_cast<uint64_t>(std::numeric_limits<uInt>::max()))
+    throw std::runtime_error(what + ": depth: " + size_text + " is more than one zlib call can inflate");
+  Image16 depth(static_cast<int>(w), static_cast<int>(h), 1);
   z_stream z{};
   if (inflateInit(&z) != Z_OK) throw std::runtime_error(what + ": depth: zlib inflateInit failed");
   z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(depth_bytes.data()));
