@@ -1,6 +1,7 @@
 #include "formats/ply_reader.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <sstream>
 #include <stdexcept>
@@ -141,6 +142,23 @@ PlyData ReadPlyData(const std::filesystem::path& path) {
   }
   if (!has_format) throw std::runtime_error(who + ": PLY header has no format line");
 
+  // Element counts checked against the file's size before anything is allocated: a binary row
+  // needs at least its scalars' and list counts' bytes, an ascii row two characters per property.
+  {
+    const size_t left = bytes.size() - data;
+    size_t need = 0;
+    for (const ElementDecl& d : decls) {
+      size_t row = 0;
+      for (const auto& p : d.props)
+        row += format == PlyFormat::kAscii ? 2 : TypeSize(p.is_list() ? p.count_type : p.type);
+      if (row == 0) continue;  // no properties: nothing to read, whatever the count
+      if (d.count > (left + 1) / row || need > left + 1 - d.count * row)
+        throw std::runtime_error(who + ": element '" + d.name + "' declares " + std::to_string(d.count) +
+                                 " rows, more than the " + std::to_string(left) +
+                                 " bytes after the header can hold (truncated file or bad count?)");
+      need += d.count * row;
+    }
+  }
   const bool swap = format == PlyFormat::kBinaryBe;
   size_t pos = data;
   std::istringstream ascii(format == PlyFormat::kAscii ? bytes.substr(data) : std::string());
@@ -168,7 +186,7 @@ PlyData ReadPlyData(const std::filesystem::path& path) {
       }
       targets.push_back(t);
     }
-    for (size_t row = 0; row < d.count; ++row) {
+    for (size_t row = 0; row < d.count && !targets.empty(); ++row) {
       auto next = [&](PlyType type) -> double {
         if (format == PlyFormat::kAscii) {
           std::string tok;
@@ -195,7 +213,13 @@ PlyData ReadPlyData(const std::filesystem::path& path) {
         } else {
           const double n = next(t.decl->count_type);
           if (!(n >= 0 && n < 1e6)) throw std::runtime_error(who + ": element '" + d.name + "' row " + std::to_string(row) + ": bad list length");
-          for (int k = 0; k < static_cast<int>(n); ++k) t.values->push_back(static_cast<long long>(next(t.decl->type)));
+          for (int k = 0; k < static_cast<int>(n); ++k) {
+            const double value = next(t.decl->type);
+            if (!(std::abs(value) < 9.2e18))  // NaN, inf or beyond long long: no index
+              throw std::runtime_error(who + ": element '" + d.name + "' row " + std::to_string(row) + ": list '" +
+                                       t.decl->name + "' value " + std::to_string(value) + " is not an integer in range");
+            t.values->push_back(static_cast<long long>(value));
+          }
           t.offsets->push_back(t.values->size());
         }
       }
