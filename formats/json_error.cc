@@ -56,6 +56,12 @@ nlohmann::json ParseJsonText(std::string_view text, const std::string& source) {
     throw std::runtime_error(source + ": JSON syntax error at line " + std::to_string(line) +
                              ", column " + std::to_string(col) + " (byte " + std::to_string(byte) +
                              "): " + what);
+  } catch (const nlohmann::json::out_of_range& e) {
+    // Number overflow while parsing (406, "1e999"): nlohmann's message names no file.
+    std::string what = e.what();
+    const size_t colon = what.find("] ");
+    if (colon != std::string::npos) what = what.substr(colon + 2);
+    throw std::runtime_error(source + ": JSON " + what + " (expected a number within double range)");
   }
 }
 

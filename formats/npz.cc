@@ -156,6 +156,11 @@ std::vector<NpzMember> DecodeNpz(const std::string& b, const std::string& what) 
       if (csize != usize) fail(name + ": stored sizes differ");
       npy = data;
     } else if (method == 8) {
+      // The uncompressed size comes from the file: deflate expands at most 1032:1, so a larger
+      // claim is corrupt and must not be allocated.
+      if (static_cast<uint64_t>(usize) > 1032ull * csize + 1024)
+        fail(name + ": uncompressed size " + std::to_string(usize) + " is impossible for " + std::to_string(csize) +
+             " deflate bytes (corrupt header)");
       npy = RawInflate(data, usize, what + ": " + name);
     } else {
       fail(name + ": compression method " + std::to_string(method) + " (only stored and deflate)");

@@ -67,7 +67,9 @@ TEST(FuzzInputs, EveryFolderIsATarget) {
     const fs::path dir = fs::path(GTFORGE_SOURCE_DIR) / "tests/fuzz" / kind;
     if (!fs::is_directory(dir)) continue;
     for (const auto& e : fs::directory_iterator(dir))
-      if (e.is_directory()) EXPECT_TRUE(Entries().count(e.path().filename().string())) << e.path();
+      if (e.is_directory()) {
+        EXPECT_TRUE(Entries().count(e.path().filename().string())) << e.path();
+      }
   }
 }
 
