@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages gtforge needs to build, test and run its demo.
-# clang + libclang-rt-14-dev are for the libFuzzer targets (scripts/fuzz.sh); ccache is optional.
+# clang + libclang-rt-14-dev: the libFuzzer targets (scripts/fuzz.sh; it uses ccache when installed).
 # Run as root (or with sudo). Safe to run again: apt-get skips what is installed.
 set -euo pipefail
 SUDO=""
@@ -11,7 +11,7 @@ PACKAGES=(
   libopencv-dev libopencv-contrib-dev libopenexr-dev libcgal-dev
   libcli11-dev nlohmann-json3-dev libgtest-dev
   zlib1g-dev assimp-testmodels python3-numpy
-  clang libclang-rt-14-dev ccache
+  clang libclang-rt-14-dev
 )
 missing=()
 for p in "${PACKAGES[@]}"; do
