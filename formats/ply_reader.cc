@@ -202,6 +202,23 @@ PlyData ReadPlyDataUnchecked(const std::filesystem::path& path) {
   }
   if (!has_format) throw std::runtime_error(who + ": PLY header has no format line");
 
+  // Element counts checked against the file's size before anything is allocated: a binary row
+  // needs at least its scalars' and list counts' bytes, an ascii row two characters per property.
+  {
+    const size_t left = bytes.size() - data;
+    size_t need = 0;
+    for (const ElementDecl& d : decls) {
+      size_t row = 0;
+      for (const auto& p : d.props)
+        row += format == PlyFormat::kAscii ? 2 : TypeSize(p.is_list() ? p.count_type : p.type);
+      if (row == 0) continue;  // no properties: nothing to read, whatever the count
+      if (d.count > (left + 1) / row || need > left + 1 - d.count * row)
+        throw std::runtime_error(who + ": element '" + d.name + "' declares " + std::to_string(d.count) +
+                                 " rows, more than the " + std::to_string(left) +
+                                 " bytes after the header can hold (truncated file or bad count?)");
+      need += d.count * row;
+    }
+  }
   const bool swap = format == PlyFormat::kBinaryBe;
   size_t pos = data;
   std::istringstream ascii(format == PlyFormat::kAscii ? bytes.substr(data) : std::string());
@@ -244,7 +261,7 @@ PlyData ReadPlyDataUnchecked(const std::filesystem::path& path) {
       }
       targets.push_back(t);
     }
-    for (size_t row = 0; row < d.count; ++row) {
+    for (size_t row = 0; row < d.count && !targets.empty(); ++row) {
       auto next = [&](PlyType type) -> double {
         if (format == PlyFormat::kAscii) {
           std::string tok;
@@ -271,7 +288,13 @@ PlyData ReadPlyDataUnchecked(const std::filesystem::path& path) {
         } else {
           const double n = next(t.decl->count_type);
           if (!(n >= 0 && n < 1e6)) throw std::runtime_error(who + ": element '" + d.name + "' row " + std::to_string(row) + ": bad list length");
-          for (int k = 0; k < static_cast<int>(n); ++k) t.values->push_back(static_cast<long long>(next(t.decl->type)));
+          for (int k = 0; k < static_cast<int>(n); ++k) {
+            const double value = next(t.decl->type);
+            if (!(std::abs(value) < 9.2e18))  // NaN, inf or beyond long long: no index
+              throw std::runtime_error(who + ": element '" + d.name + "' row " + std::to_string(row) + ": list '" +
+                                       t.decl->name + "' value " + std::to_string(value) + " is not an integer in range");
+            t.values->push_back(static_cast<long long>(value));
+          }
           t.offsets->push_back(t.values->size());
         }
       }
@@ -317,12 +340,13 @@ std::vector<MeshPart> ReadPlyParts(const std::filesystem::path& path, std::vecto
     const auto& off = f->list_offsets.at(key);
     for (size_t row = 0; row < f->count; ++row) {
       for (size_t k = off[row] + 2; k < off[row + 1]; ++k) {
-        const Eigen::Vector3i tri(int(idx[off[row]]), int(idx[k - 1]), int(idx[k]));
-        for (int c = 0; c < 3; ++c) {
-          if (tri[c] < 0 || tri[c] >= static_cast<int>(v->count))
-            throw std::runtime_error(who + ": face " + std::to_string(row) + " indexes vertex " + std::to_string(tri[c]) + " of " + std::to_string(v->count));
+        // Checked as read (long long), before narrowing: an index of 2^32 must not wrap to 0.
+        const long long corner[3] = {idx[off[row]], idx[k - 1], idx[k]};
+        for (long long c : corner) {
+          if (c < 0 || c >= static_cast<long long>(v->count))
+            throw std::runtime_error(who + ": face " + std::to_string(row) + " indexes vertex " + std::to_string(c) + " of " + std::to_string(v->count));
         }
-        part.faces.push_back(tri);
+        part.faces.emplace_back(static_cast<int>(corner[0]), static_cast<int>(corner[1]), static_cast<int>(corner[2]));
       }
     }
   }

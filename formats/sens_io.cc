@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -215,14 +216,19 @@ void CheckSensColorJpeg(const SensHeader& header, std::string_view color_bytes, 
 // Depth
 
 Image16 DecodeSensDepth(const SensHeader& header, std::string_view depth_bytes, const std::string& what) {
-  if (header.depth_width == 0 || header.depth_height == 0 || header.depth_width > kSensMaxSide ||
-      header.depth_height > kSensMaxSide)
-    throw std::runtime_error(what + ": depth size " + std::to_string(header.depth_width) + "x" +
-                             std::to_string(header.depth_height) + " (expected 1.." + std::to_string(kSensMaxSide) + ")");
-  Image16 depth(static_cast<int>(header.depth_width), static_cast<int>(header.depth_height), 1);
-  const uint64_t expected = depth.data.size() * 2;
-  const std::string size_text = std::to_string(header.depth_width) + "x" + std::to_string(header.depth_height) +
-                                " uint16 = " + std::to_string(expected) + " bytes";
+  // Sizes checked before allocating: each side at most kSensMaxSide, and no more bytes than zlib
+  // can inflate from these (deflate's best ratio is 1032:1).
+  constexpr uint64_t kMaxInflateRatio = 1032;
+  const uint64_t w = header.depth_width, h = header.depth_height;
+  if (w == 0 || h == 0 || w > kSensMaxSide || h > kSensMaxSide)
+    throw std::runtime_error(what + ": depth size " + std::to_string(w) + "x" + std::to_string(h) +
+                             " (expected 1.." + std::to_string(kSensMaxSide) + ")");
+  const uint64_t expected = w * h * 2;
+  const std::string size_text = std::to_string(w) + "x" + std::to_string(h) + " uint16 = " + std::to_string(expected) + " bytes";
+  if (expected / kMaxInflateRatio > depth_bytes.size())
+    throw std::runtime_error(what + ": depth: " + std::to_string(depth_bytes.size()) +
+                             " compressed bytes cannot inflate to " + size_text + " (header depthWidth x depthHeight too large?)");
+  Image16 depth(static_cast<int>(w), static_cast<int>(h), 1);
   z_stream z{};
   if (inflateInit(&z) != Z_OK) throw std::runtime_error(what + ": depth: zlib inflateInit failed");
   z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(depth_bytes.data()));
