@@ -234,20 +234,9 @@ PlyData ReadPlyDataUnchecked(const std::filesystem::path& path) {
       std::vector<size_t>* offsets = nullptr;
     };
     std::vector<Target> targets;
-    // Counts come from the header: check them against the bytes left before allocating (a header
-    // claiming 4e9 vertices in a 1 kB file is corrupt, not a reason to reserve 32 GB).
-    {
-      size_t row_bytes = 0;  // the least bytes one row takes (binary), or tokens (ascii)
-      for (const auto& p : d.props) row_bytes += format == PlyFormat::kAscii ? 2 : TypeSize(p.is_list() ? p.count_type : p.type);
-      const size_t left = format == PlyFormat::kAscii ? bytes.size() - data + 1 : bytes.size() - pos;
-      if (row_bytes > 0 && d.count > left / row_bytes)
-        throw std::runtime_error(who + ": header: element '" + d.name + "' " + std::to_string(d.count) +
-                                 " rows need at least " + std::to_string(row_bytes) + " bytes each, the file has " +
-                                 std::to_string(left) + " bytes of data left (corrupt count or truncated file)");
-      if (row_bytes == 0 && d.count > 0) {
-        out.elements.push_back(std::move(e));  // no properties: nothing to read
-        continue;
-      }
+    if (d.props.empty()) {  // counts were checked against the file above; no properties: nothing to read
+      out.elements.push_back(std::move(e));
+      continue;
     }
     for (const auto& p : d.props) {
       Target t{&p};

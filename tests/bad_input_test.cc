@@ -254,14 +254,14 @@ TEST(BadInputPly, HugeCountsAreCheckedAgainstTheFileSizeBeforeAllocating) {
   bin += std::string(36, '\0');
   WriteFileAtomic(dir / "big.ply", bin);
   std::string msg = ErrorOf([&] { ReadPlyData(dir / "big.ply"); });
-  EXPECT_EQ(msg.rfind((dir / "big.ply").string() + ": header: element 'vertex' 4000000000 rows need at least 12 bytes", 0),
+  EXPECT_EQ(msg.rfind((dir / "big.ply").string() + ": element 'vertex' declares 4000000000 rows, more than the 36 bytes", 0),
             0u)
       << msg;
   std::string ascii = "ply\nformat ascii 1.0\nelement vertex 4000000000\nproperty float x\nproperty float y\n"
                       "property float z\nend_header\n0 0 0\n";
   WriteFileAtomic(dir / "big_ascii.ply", ascii);
   msg = ErrorOf([&] { ReadPlyData(dir / "big_ascii.ply"); });
-  ExpectHas(msg, (dir / "big_ascii.ply").string() + ": header: element 'vertex' 4000000000 rows");
+  ExpectHas(msg, (dir / "big_ascii.ply").string() + ": element 'vertex' declares 4000000000 rows");
 }
 
 std::string Base64(const std::string& in) {
@@ -632,7 +632,7 @@ TEST(BadInputNpy, OverflowingShapeIsRejected) {
   b += static_cast<char>(dict.size() >> 8);
   b += dict;
   const std::string msg = ErrorOf([&] { DecodeNpy(b, "x.npy"); });
-  EXPECT_EQ(msg.rfind("x.npy: not a supported .npy file: shape (4294967296, 4294967296) needs more bytes", 0), 0u)
+  EXPECT_EQ(msg.rfind("x.npy: not a supported .npy file: shape (4294967296, 4294967296) has more elements than", 0), 0u)
       << msg;
   std::string neg = b;
   neg.replace(neg.find("4294967296, 4294967296"), 22, "-1, 7                 ");
