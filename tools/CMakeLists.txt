@@ -12,10 +12,13 @@ target_link_libraries(gtforge_pipelines
 gtforge_warnings(gtforge_pipelines)
 
 file(GLOB GTFORGE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cc)
+# libspng: only `bench codecs`' reference for the 16-bit PNG encoder (Debian libspng-dev).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
 add_library(gtforge_bench STATIC ${GTFORGE_BENCH_SOURCES})
 target_link_libraries(gtforge_bench
   PUBLIC gtforge_pipelines CLI11::CLI11
-  PRIVATE embree opencv_core opencv_imgproc)
+  PRIVATE embree opencv_core opencv_imgproc opencv_imgcodecs assimp::assimp PkgConfig::SPNG)
 gtforge_warnings(gtforge_bench)
 
 # Everything but main() is a library, so tests can run the commands without a process.

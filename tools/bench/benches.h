@@ -30,5 +30,8 @@ void AddScannetBench(CLI::App& bench, int& exit_code);
 // aruco: aruco track and label frames/s on the simulated capture against OpenCV's marker
 // detection alone and raw Embree rays of the same frames.
 void AddArucoBench(CLI::App& bench, int& exit_code);
+// codecs: gtforge's own codecs against the Debian library made for each: the 16-bit PNG encoder
+// vs libspng and OpenCV (libpng), the PLY reader vs assimp, NPY vs one fwrite/fread.
+void AddCodecsBench(CLI::App& bench, int& exit_code);
 
 }  // namespace gtforge
