@@ -110,45 +110,70 @@ bool BenchPng(const fs::path& dir, int repeats) {
   const std::string ours = ReadFileBytes(path);
   std::printf("16-bit PNG, 640x480 table depth (0.1 mm, %.0f%% zeros), zlib level 1, file written atomically\n",
               100.0 * std::count(depth.data.begin(), depth.data.end(), 0) / depth.data.size());
-  const double t_ours = MedianSeconds(repeats, [&] { WritePng16(path, depth, 1); });
-  const double t_io = MedianSeconds(repeats, [&] { WriteFileAtomic(path, ours); });
+  struct Coder { const char* name; std::function<std::string()> encode; };
+  const std::vector<Coder> refs{{"libspng, filter Up, default strategy", [&] { return SpngEncode(depth, true); }},
+                                {"libspng, its defaults (adaptive)", [&] { return SpngEncode(depth, false); }},
+                                {"OpenCV cv::imencode (libpng)", [&] { return OpenCvEncode(depth); }}};
+  // gtforge, refs, the file alone: interleaved; each sample the mean of 10 calls, so that a busy
+  // machine's 4 ms scheduler slices do not quantise the figures.
+  std::vector<std::vector<double>> t(refs.size() + 2);
+  auto ten = [](const std::function<void()>& fn) { return SecondsOf([&] { for (int j = 0; j < 10; ++j) fn(); }) / 10; };
+  for (int i = 0; i <= repeats; ++i) {  // i = 0 warms up
+    std::vector<double> s{ten([&] { WritePng16(path, depth, 1); })};
+    for (const Coder& ref : refs) s.push_back(ten([&] { WriteFileAtomic(path, ref.encode()); }));
+    s.push_back(ten([&] { WriteFileAtomic(path, ours); }));
+    for (size_t k = 0; i > 0 && k < s.size(); ++k) t[k].push_back(s[k]);
+  }
   bool identical = DecodesTo(ours, depth);
   std::printf("  %-36s %8.2f ms  %8zu bytes  decodes identical: %s\n", "gtforge WritePng16 (Up, one IDAT)",
-              t_ours * 1e3, ours.size(), identical ? "yes" : "NO");
-  struct Ref { const char* name; std::function<std::string()> encode; };
-  for (const Ref& ref : {Ref{"libspng, filter Up, default strategy", [&] { return SpngEncode(depth, true); }},
-                         Ref{"libspng, its defaults (adaptive)", [&] { return SpngEncode(depth, false); }},
-                         Ref{"OpenCV cv::imencode (libpng)", [&] { return OpenCvEncode(depth); }}}) {
-    const std::string png = ref.encode();
-    const double t = MedianSeconds(repeats, [&] { WriteFileAtomic(path, ref.encode()); });
+              Median(t[0]) * 1e3, ours.size(), identical ? "yes" : "NO");
+  for (size_t k = 0; k < refs.size(); ++k) {
+    const std::string png = refs[k].encode();
     const bool same = DecodesTo(png, depth);
     identical = identical && same;
     std::printf("  %-36s %8.2f ms  %8zu bytes  decodes identical: %s  bytes = gtforge's: %s  gtforge %.2fx faster\n",
-                ref.name, t * 1e3, png.size(), same ? "yes" : "NO", png == ours ? "yes" : "no", t / t_ours);
+                refs[k].name, Median(t[k + 1]) * 1e3, png.size(), same ? "yes" : "NO", png == ours ? "yes" : "no",
+                Median(t[k + 1]) / Median(t[0]));
   }
-  std::printf("  %-36s %8.2f ms (in every figure above)\n", "writing the file alone", t_io * 1e3);
+  std::printf("  %-36s %8.2f ms (in every figure above)\n", "writing the file alone", Median(t.back()) * 1e3);
   std::printf("  identical: %s\n", identical ? "yes" : "NO");
   return identical;
 }
 
-bool BenchPly(const fs::path& dir, int rings, int repeats) {
-  TriangleMesh mesh = MakeUvSphere(0.1f, rings, 2 * rings);
-  for (const auto& v : mesh.vertices) mesh.vertex_colors.push_back(((v / 0.2f).array() + 0.5f).matrix());
-  const fs::path path = dir / "mesh.ply";
-  WritePly(path, mesh, 1.0);
-  std::printf("PLY, binary little endian, %zu vertices (x y z nx ny nz red green blue), %zu faces, %.0f MB\n",
-              mesh.vertices.size(), mesh.faces.size(), fs::file_size(path) / 1e6);
+// The demo models' layout (samples/models/*.ply): x y z float, red green blue uchar; written by
+// hand because WritePly always adds normals.
+void WriteXyzRgbPly(const fs::path& path, const TriangleMesh& mesh) {
+  std::string out = "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(mesh.vertices.size()) +
+                    "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\n"
+                    "property uchar green\nproperty uchar blue\nelement face " + std::to_string(mesh.faces.size()) +
+                    "\nproperty list uchar int vertex_indices\nend_header\n";
+  for (size_t i = 0; i < mesh.vertices.size(); ++i) {
+    out.append(reinterpret_cast<const char*>(mesh.vertices[i].data()), 12);
+    for (float c : mesh.vertex_colors[i]) out += static_cast<char>(std::lround(c * 255));
+  }
+  for (const Eigen::Vector3i& f : mesh.faces) out.append(1, '\3').append(reinterpret_cast<const char*>(f.data()), 12);
+  WriteFileAtomic(path, out);
+}
+
+bool BenchPlyFile(const fs::path& path, const char* layout, const TriangleMesh& mesh, int repeats) {
+  std::printf("PLY, binary little endian, %zu vertices (%s), %zu faces, %.0f MB\n", mesh.vertices.size(), layout,
+              mesh.faces.size(), fs::file_size(path) / 1e6);
   PlyData data;
   TriangleMesh loaded;
   Assimp::Importer importer;
   const aiScene* scene = nullptr;
-  const double t_data = MedianSeconds(repeats, [&] { data = ReadPlyData(path); });
-  const double t_mesh = MedianSeconds(repeats, [&] { loaded = LoadMesh(path); });
-  const double t_assimp = MedianSeconds(repeats, [&] { scene = importer.ReadFile(path.string(), 0); });
-  std::printf("  %-36s %8.1f ms\n", "gtforge ReadPlyData (parse)", t_data * 1e3);
-  std::printf("  %-36s %8.1f ms\n", "gtforge LoadMesh (to TriangleMesh)", t_mesh * 1e3);
+  std::vector<double> t_data, t_mesh, t_assimp;  // interleaved, so drift hits all three alike
+  for (int i = 0; i <= repeats; ++i) {
+    const double a = SecondsOf([&] { data = ReadPlyData(path); });
+    const double b = SecondsOf([&] { loaded = LoadMesh(path); });
+    const double c = SecondsOf([&] { scene = importer.ReadFile(path.string(), 0); });
+    if (i > 0) t_data.push_back(a), t_mesh.push_back(b), t_assimp.push_back(c);  // i = 0 warms up
+  }
+  const double assimp = Median(t_assimp);
+  std::printf("  %-36s %8.1f ms\n", "gtforge ReadPlyData (parse)", Median(t_data) * 1e3);
+  std::printf("  %-36s %8.1f ms\n", "gtforge LoadMesh (to TriangleMesh)", Median(t_mesh) * 1e3);
   std::printf("  %-36s %8.1f ms  gtforge parse %.2fx, LoadMesh %.2fx faster\n", "assimp ReadFile (no post-process)",
-              t_assimp * 1e3, t_assimp / t_data, t_assimp / t_mesh);
+              assimp * 1e3, assimp / Median(t_data), assimp / Median(t_mesh));
   const bool ours_ok = loaded.vertices == mesh.vertices && loaded.faces == mesh.faces;
   size_t wrong = 0, nan = 0, n = 0;
   if (scene && scene->mNumMeshes == 1) {
@@ -163,6 +188,33 @@ bool BenchPly(const fs::path& dir, int rings, int repeats) {
   std::printf("  gtforge vertices and faces as written: %s; assimp: %zu vertices, %zu differ from the file, %zu NaN\n",
               ours_ok ? "yes" : "NO", n, wrong, nan);
   return ours_ok;
+}
+
+// A file assimp 5.2 is known to misread (docs/platform_traps.md): assimp's vertices against gtforge's.
+void CheckPlySample(const fs::path& sample) {
+  if (!fs::exists(sample)) return (void)std::printf("PLY sample %s: not found, skipped\n", sample.c_str());
+  const PlyData ours = ReadPlyData(sample);
+  const auto& cols = ours.Find("vertex")->scalars;
+  const std::vector<double>*xyz[3] = {&cols.at("x"), &cols.at("y"), &cols.at("z")};
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(sample.string(), 0);
+  size_t nan = 0, wrong = 0, n = scene && scene->mNumMeshes == 1 ? scene->mMeshes[0]->mNumVertices : 0;
+  for (size_t i = 0; i < n; ++i) {
+    const aiVector3D& v = scene->mMeshes[0]->mVertices[i];
+    nan += std::isnan(v.x) || std::isnan(v.y) || std::isnan(v.z);
+    wrong += i >= xyz[0]->size() || v.x != (*xyz[0])[i] || v.y != (*xyz[1])[i] || v.z != (*xyz[2])[i];
+  }
+  std::printf("PLY sample %s, %zu vertices: assimp %zu vertices, %zu differ from gtforge's, %zu with NaN\n",
+              sample.c_str(), xyz[0]->size(), n, wrong, nan);
+}
+
+bool BenchPly(const fs::path& dir, int rings, int repeats) {
+  TriangleMesh mesh = MakeUvSphere(0.1f, rings, 2 * rings);
+  for (const auto& v : mesh.vertices) mesh.vertex_colors.push_back(((v / 0.2f).array() + 0.5f).matrix());
+  WritePly(dir / "bop.ply", mesh, 1.0);
+  WriteXyzRgbPly(dir / "xyzrgb.ply", mesh);
+  const bool bop = BenchPlyFile(dir / "bop.ply", "WritePly: x y z nx ny nz red green blue", mesh, repeats);
+  return BenchPlyFile(dir / "xyzrgb.ply", "demo models' x y z red green blue", mesh, repeats) && bop;
 }
 
 bool BenchNpy(const fs::path& dir, int repeats) {
@@ -198,7 +250,7 @@ bool BenchNpy(const fs::path& dir, int repeats) {
   return same;
 }
 
-int BenchCodecs(int repeats, int rings) {
+int BenchCodecs(int repeats, int rings, const fs::path& ply_sample) {
   const fs::path dir = fs::temp_directory_path() / ("gtforge_bench_codecs_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   std::printf("medians of %d repeats; ratios are reference time / gtforge time (> 1: gtforge faster)\n", repeats);
@@ -206,6 +258,7 @@ int BenchCodecs(int repeats, int rings) {
   try {
     ok = BenchPng(dir, repeats);
     ok = BenchPly(dir, rings, repeats) && ok;
+    CheckPlySample(ply_sample);
     ok = BenchNpy(dir, repeats) && ok;
   } catch (...) {
     fs::remove_all(dir);
@@ -222,12 +275,14 @@ void AddCodecsBench(CLI::App& bench, int& exit_code) {
       "codecs", "gtforge's own 16-bit PNG encoder, PLY reader and NPY codec vs libspng / OpenCV, assimp, fwrite/fread");
   struct Args {
     int repeats = 5, rings = 708;
+    std::string ply_sample = "samples/models/torus.ply";
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("--repeats", args->repeats, "timed repetitions (the median is reported)")->check(CLI::PositiveNumber);
   cmd->add_option("--rings", args->rings, "PLY mesh: UV sphere rings (segments = 2 * rings; 708 gives 1.0M vertices)")
       ->check(CLI::Range(3, 100000));
-  cmd->callback([args, &exit_code] { exit_code = BenchCodecs(args->repeats, args->rings); });
+  cmd->add_option("--ply-sample", args->ply_sample, "a PLY file assimp misreads, checked for non-finite vertices");
+  cmd->callback([args, &exit_code] { exit_code = BenchCodecs(args->repeats, args->rings, args->ply_sample); });
 }
 
 }  // namespace gtforge
