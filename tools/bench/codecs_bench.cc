@@ -1,7 +1,7 @@
 // gtforge bench codecs: the codecs formats/ writes by hand, each against the Debian library made
 // for the job, measured in the same run (docs/architecture.md, "Own codecs, measured"):
 // - 16-bit PNG (WritePng16) vs libspng and OpenCV's cv::imencode (libpng), same zlib level;
-// - PLY (ReadPlyData, LoadMesh) vs assimp's importer on a 1M-vertex / 2M-face binary PLY;
+// - PLY (ReadPlyData, LoadMesh) vs assimp's importer on two 1M-vertex / 2M-face binary PLYs;
 // - NPY (WriteNpy, ReadNpy) vs one fwrite / fread of the same bytes: Debian has no C++ library
 //   for numpy's format, so the floor is the reference.
 // Every gtforge file goes through WriteFileAtomic; the PNG references write their bytes the same way.
@@ -103,6 +103,17 @@ bool DecodesTo(const std::string& png, const Image16& im) {
          std::memcmp(m.data, im.data.data(), im.data.size() * 2) == 0;
 }
 
+// The concatenated IDAT payloads: the zlib stream, however it is cut into chunks.
+std::string ZlibStream(const std::string& png) {
+  std::string z;
+  for (size_t at = 8, n = 0; at + 12 <= png.size(); at += 12 + n) {
+    n = 0;
+    for (int i = 0; i < 4; ++i) n = n << 8 | static_cast<uint8_t>(png[at + i]);
+    if (png.compare(at + 4, 4, "IDAT") == 0) z += png.substr(at + 8, n);
+  }
+  return z;
+}
+
 bool BenchPng(const fs::path& dir, int repeats) {
   const Image16 depth = TableDepth();
   const fs::path path = dir / "depth.png";
@@ -131,9 +142,10 @@ bool BenchPng(const fs::path& dir, int repeats) {
     const std::string png = refs[k].encode();
     const bool same = DecodesTo(png, depth);
     identical = identical && same;
-    std::printf("  %-36s %8.2f ms  %8zu bytes  decodes identical: %s  bytes = gtforge's: %s  gtforge %.2fx faster\n",
-                refs[k].name, Median(t[k + 1]) * 1e3, png.size(), same ? "yes" : "NO", png == ours ? "yes" : "no",
-                Median(t[k + 1]) / Median(t[0]));
+    std::printf("  %-36s %8.2f ms  %8zu bytes  decodes identical: %s  gtforge %.2fx faster;"
+                " bytes = gtforge's: %s, zlib stream = gtforge's: %s\n", refs[k].name, Median(t[k + 1]) * 1e3,
+                png.size(), same ? "yes" : "NO", Median(t[k + 1]) / Median(t[0]), png == ours ? "yes" : "no",
+                ZlibStream(png) == ZlibStream(ours) ? "yes" : "no");
   }
   std::printf("  %-36s %8.2f ms (in every figure above)\n", "writing the file alone", Median(t.back()) * 1e3);
   std::printf("  identical: %s\n", identical ? "yes" : "NO");
@@ -181,7 +193,7 @@ bool BenchPlyFile(const fs::path& path, const char* layout, const TriangleMesh& 
     n = m->mNumVertices;
     for (size_t i = 0; i < n; ++i) {
       const aiVector3D& v = m->mVertices[i];
-      nan += !(std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z));
+      nan += std::isnan(v.x) || std::isnan(v.y) || std::isnan(v.z);
       wrong += i >= mesh.vertices.size() || Eigen::Vector3f(v.x, v.y, v.z) != mesh.vertices[i];
     }
   }
@@ -190,31 +202,17 @@ bool BenchPlyFile(const fs::path& path, const char* layout, const TriangleMesh& 
   return ours_ok;
 }
 
-// A file assimp 5.2 is known to misread (docs/platform_traps.md): assimp's vertices against gtforge's.
-void CheckPlySample(const fs::path& sample) {
-  if (!fs::exists(sample)) return (void)std::printf("PLY sample %s: not found, skipped\n", sample.c_str());
-  const PlyData ours = ReadPlyData(sample);
-  const auto& cols = ours.Find("vertex")->scalars;
-  const std::vector<double>*xyz[3] = {&cols.at("x"), &cols.at("y"), &cols.at("z")};
-  Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(sample.string(), 0);
-  size_t nan = 0, wrong = 0, n = scene && scene->mNumMeshes == 1 ? scene->mMeshes[0]->mNumVertices : 0;
-  for (size_t i = 0; i < n; ++i) {
-    const aiVector3D& v = scene->mMeshes[0]->mVertices[i];
-    nan += std::isnan(v.x) || std::isnan(v.y) || std::isnan(v.z);
-    wrong += i >= xyz[0]->size() || v.x != (*xyz[0])[i] || v.y != (*xyz[1])[i] || v.z != (*xyz[2])[i];
-  }
-  std::printf("PLY sample %s, %zu vertices: assimp %zu vertices, %zu differ from gtforge's, %zu with NaN\n",
-              sample.c_str(), xyz[0]->size(), n, wrong, nan);
-}
-
 bool BenchPly(const fs::path& dir, int rings, int repeats) {
-  TriangleMesh mesh = MakeUvSphere(0.1f, rings, 2 * rings);
-  for (const auto& v : mesh.vertices) mesh.vertex_colors.push_back(((v / 0.2f).array() + 0.5f).matrix());
-  WritePly(dir / "bop.ply", mesh, 1.0);
-  WriteXyzRgbPly(dir / "xyzrgb.ply", mesh);
-  const bool bop = BenchPlyFile(dir / "bop.ply", "WritePly: x y z nx ny nz red green blue", mesh, repeats);
-  return BenchPlyFile(dir / "xyzrgb.ply", "demo models' x y z red green blue", mesh, repeats) && bop;
+  auto coloured = [](TriangleMesh m) {
+    for (const auto& v : m.vertices) m.vertex_colors.push_back(((v / 0.2f).array() + 0.5f).matrix());
+    return m;
+  };
+  const TriangleMesh sphere = coloured(MakeUvSphere(0.1f, rings, 2 * rings));
+  const TriangleMesh torus = coloured(MakeTorus(0.06f, 0.02f, 2 * rings, rings));  // as samples/models/torus.ply
+  WritePly(dir / "sphere.ply", sphere, 1.0);
+  WriteXyzRgbPly(dir / "torus.ply", torus);
+  const bool bop = BenchPlyFile(dir / "sphere.ply", "sphere, WritePly: x y z nx ny nz red green blue", sphere, repeats);
+  return BenchPlyFile(dir / "torus.ply", "torus, the demo models' x y z red green blue", torus, repeats) && bop;
 }
 
 bool BenchNpy(const fs::path& dir, int repeats) {
@@ -250,7 +248,7 @@ bool BenchNpy(const fs::path& dir, int repeats) {
   return same;
 }
 
-int BenchCodecs(int repeats, int rings, const fs::path& ply_sample) {
+int BenchCodecs(int repeats, int rings) {
   const fs::path dir = fs::temp_directory_path() / ("gtforge_bench_codecs_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   std::printf("medians of %d repeats; ratios are reference time / gtforge time (> 1: gtforge faster)\n", repeats);
@@ -258,7 +256,6 @@ int BenchCodecs(int repeats, int rings, const fs::path& ply_sample) {
   try {
     ok = BenchPng(dir, repeats);
     ok = BenchPly(dir, rings, repeats) && ok;
-    CheckPlySample(ply_sample);
     ok = BenchNpy(dir, repeats) && ok;
   } catch (...) {
     fs::remove_all(dir);
@@ -275,14 +272,12 @@ void AddCodecsBench(CLI::App& bench, int& exit_code) {
       "codecs", "gtforge's own 16-bit PNG encoder, PLY reader and NPY codec vs libspng / OpenCV, assimp, fwrite/fread");
   struct Args {
     int repeats = 5, rings = 708;
-    std::string ply_sample = "samples/models/torus.ply";
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("--repeats", args->repeats, "timed repetitions (the median is reported)")->check(CLI::PositiveNumber);
-  cmd->add_option("--rings", args->rings, "PLY mesh: UV sphere rings (segments = 2 * rings; 708 gives 1.0M vertices)")
+  cmd->add_option("--rings", args->rings, "PLY meshes: 2 * rings^2 vertices each (708 gives 1.0M)")
       ->check(CLI::Range(3, 100000));
-  cmd->add_option("--ply-sample", args->ply_sample, "a PLY file assimp misreads, checked for non-finite vertices");
-  cmd->callback([args, &exit_code] { exit_code = BenchCodecs(args->repeats, args->rings, args->ply_sample); });
+  cmd->callback([args, &exit_code] { exit_code = BenchCodecs(args->repeats, args->rings); });
 }
 
 }  // namespace gtforge
