@@ -11,7 +11,8 @@
 # leak-*); the log is build-fuzz/fuzz-logs/<target>.log. Reproduce with
 #   build-fuzz/tests/fuzz/fuzz_<target> build-fuzz/fuzz-crashes/<target>/crash-...
 # then fix the parser and keep the input: cp it to tests/fuzz/regressions/<target>/.
-# Environment: JOBS (build parallelism, default 2), FUZZ_TIMEOUT (seconds per input, default 10),
+# Environment: JOBS (build parallelism, default 2), FUZZ_SEED (libFuzzer's seed, default 1, so a CI
+# run repeats the same mutations), FUZZ_TIMEOUT (seconds per input, default 10),
 # FUZZ_RSS_MB (memory limit, default 2048: a parser allocating more than that from a count in
 # a small file is a bug).
 set -euo pipefail
@@ -45,7 +46,7 @@ for t in "${TARGETS[@]}"; do
   work="$BUILD/fuzz-corpus/$t" crashes="$BUILD/fuzz-crashes/$t" log="$BUILD/fuzz-logs/$t.log"
   mkdir -p "$work" "$crashes" "$(dirname "$log")" "tests/fuzz/regressions/$t"
   echo "== fuzz_$t: ${SECONDS_PER_TARGET}s"
-  if "$bin" -max_total_time="$SECONDS_PER_TARGET" -timeout="${FUZZ_TIMEOUT:-10}" \
+  if "$bin" -max_total_time="$SECONDS_PER_TARGET" -seed="${FUZZ_SEED:-1}" -timeout="${FUZZ_TIMEOUT:-10}" \
        -rss_limit_mb="${FUZZ_RSS_MB:-2048}" -print_final_stats=1 -artifact_prefix="$crashes/" \
        "$work" "tests/fuzz/corpus/$t" "tests/fuzz/regressions/$t" >"$log" 2>&1; then
     grep -E '^stat::number_of_executed_units|^Done ' "$log" | tr '\n' ' ' || true
