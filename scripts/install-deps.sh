@@ -10,7 +10,7 @@ PACKAGES=(
   libeigen3-dev libembree-dev libassimp-dev libtinygltf-dev libstb-dev
   libopencv-dev libopencv-contrib-dev libopenexr-dev libcgal-dev
   libcli11-dev nlohmann-json3-dev libgtest-dev libyaml-cpp-dev
-  zlib1g-dev libspng-dev assimp-testmodels python3-numpy
+  zlib1g-dev libjpeg-dev libspng-dev assimp-testmodels python3-numpy
   clang libclang-rt-14-dev
 )
 missing=()
