@@ -624,13 +624,8 @@ TEST(BadInputBop, CameraNumbersAreRangeChecked) {
 // NPY: shapes from the header do not overflow or allocate.
 
 TEST(BadInputNpy, OverflowingShapeIsRejected) {
-  std::string dict = "{'descr': '<f8', 'fortran_order': False, 'shape': (4294967296, 4294967296), }";
-  while ((10 + dict.size() + 1) % 64) dict += ' ';
-  dict += '\n';
-  std::string b("\x93NUMPY\x01\x00", 8);
-  b += static_cast<char>(dict.size() & 0xff);
-  b += static_cast<char>(dict.size() >> 8);
-  b += dict;
+  const std::string b =
+      testing::NpyHeaderV1("{'descr': '<f8', 'fortran_order': False, 'shape': (4294967296, 4294967296), }");
   const std::string msg = ErrorOf([&] { DecodeNpy(b, "x.npy"); });
   EXPECT_EQ(msg.rfind("x.npy: not a supported .npy file: shape (4294967296, 4294967296) has more elements than", 0), 0u)
       << msg;

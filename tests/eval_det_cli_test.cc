@@ -21,14 +21,9 @@ void Write(const std::filesystem::path& p, const std::string& text) { WriteFileA
 
 // A hand-written NPY v1.0 file of float64 or float32 rows (independent of formats/npy.h).
 std::string Npy(const std::vector<std::vector<double>>& rows, bool f4 = false) {
-  std::string dict = std::string("{'descr': '") + (f4 ? "<f4" : "<f8") + "', 'fortran_order': False, 'shape': (" +
-                     std::to_string(rows.size()) + ", 7), }";
-  while ((10 + dict.size() + 1) % 64) dict += ' ';
-  dict += '\n';
-  std::string b("\x93NUMPY\x01\x00", 8);
-  b += static_cast<char>(dict.size() & 0xff);
-  b += static_cast<char>(dict.size() >> 8);
-  b += dict;
+  std::string b = testing::NpyHeaderV1(std::string("{'descr': '") + (f4 ? "<f4" : "<f8") +
+                                       "', 'fortran_order': False, 'shape': (" + std::to_string(rows.size()) +
+                                       ", 7), }");
   for (const auto& r : rows)
     for (double v : r) {
       if (f4) {

@@ -64,6 +64,15 @@ std::filesystem::path SourceDir() { return GTFORGE_SOURCE_DIR; }
 std::filesystem::path GtforgeBinary() { return GTFORGE_BINARY; }
 std::filesystem::path AssimpModelsDir() { return ASSIMP_TESTMODELS_DIR; }
 
+std::string NpyHeaderV1(std::string dict) {
+  while ((10 + dict.size() + 1) % 64) dict += ' ';
+  dict += '\n';
+  std::string b("\x93NUMPY\x01\x00", 8);
+  b += static_cast<char>(dict.size() & 0xff);
+  b += static_cast<char>(dict.size() >> 8);
+  return b + dict;
+}
+
 bool HasTempFiles(const std::filesystem::path& dir) {
   for (const auto& e : std::filesystem::recursive_directory_iterator(dir))
     if (e.path().filename().string().find(".tmp") != std::string::npos) return true;

@@ -68,6 +68,12 @@ bool HasTempFiles(const std::filesystem::path& dir);
 // objects, a distractor, one light (edit fields for a variant).
 nlohmann::json SmallSpec();
 
+// The NPY v1.0 header for `dict` (a Python dict literal such as
+// "{'descr': '<f8', 'fortran_order': False, 'shape': (2, 7), }"), padded with spaces and '\n' to a
+// multiple of 64 bytes as numpy writes it. Written by hand, independent of formats/npy.h, so tests
+// can build well-formed and corrupt files alike.
+std::string NpyHeaderV1(std::string dict);
+
 // Number of regular files below `dir` (recursively); 0 when it does not exist.
 int CountFiles(const std::filesystem::path& dir);
 
