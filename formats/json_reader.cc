@@ -116,9 +116,9 @@ nlohmann::json ParseJsonStrict(std::string_view text, const std::string& source,
   }
 }
 
-nlohmann::json ParseJsonText(std::string_view text, const std::string& source) {
+nlohmann::json ParseJsonText(std::string_view text, const std::string& source, bool ignore_comments) {
   try {
-    return ParseJsonStrict(text, source);
+    return ParseJsonStrict(text, source, ignore_comments);
   } catch (const nlohmann::json::parse_error& e) {
     // e.byte is the 1-based index of the offending character.
     const size_t byte = e.byte > 0 ? e.byte - 1 : 0;
@@ -149,20 +149,18 @@ void JsonRef::Fail(const std::string& message) const {
   throw std::runtime_error(Where() + ": " + message);
 }
 
-std::string JsonRef::TypeName() const {
-  const nlohmann::json& v = *value_;
-  if (v.is_number_float()) return "a float";
-  if (v.is_number_integer()) return "an integer";
-  if (v.is_string()) return "a string " + v.dump();
+std::string DescribeJson(const nlohmann::json& v) {
   if (v.is_array()) return "an array of " + std::to_string(v.size());
   if (v.is_object()) return "an object";
-  if (v.is_boolean()) return "a boolean";
-  if (v.is_null()) return "null";
-  return v.type_name();
+  std::string s = v.dump();
+  if (s.size() > 40) s = s.substr(0, 37) + "...";
+  return s;
 }
 
+void JsonRef::Expected(const std::string& what) const { Fail("expected " + what + ", got " + DescribeJson(*value_)); }
+
 void JsonRef::ExpectObject() const {
-  if (!value_->is_object()) Fail("expected an object, got " + TypeName());
+  if (!value_->is_object()) Expected("an object");
 }
 
 JsonRef JsonRef::operator[](const std::string& key) const {
@@ -185,7 +183,7 @@ JsonRef JsonRef::operator[](size_t i) const {
 }
 
 size_t JsonRef::ArraySize() const {
-  if (!value_->is_array()) Fail("expected an array, got " + TypeName());
+  if (!value_->is_array()) Expected("an array");
   return value_->size();
 }
 
@@ -199,7 +197,7 @@ std::vector<std::pair<std::string, JsonRef>> JsonRef::Items() const {
 }
 
 double JsonRef::Number() const {
-  if (!value_->is_number()) Fail("expected a number, got " + TypeName());
+  if (!value_->is_number()) Expected("a number");
   return value_->get<double>();
 }
 
@@ -222,7 +220,7 @@ int JsonRef::Int() const {
     if (u > static_cast<uint64_t>(std::numeric_limits<int>::max())) Fail("integer out of range");
     return static_cast<int>(u);
   }
-  if (!value_->is_number_integer()) Fail("expected an integer, got " + TypeName());
+  if (!value_->is_number_integer()) Expected("an integer");
   const auto i = value_->get<int64_t>();
   if (i < std::numeric_limits<int>::min() || i > std::numeric_limits<int>::max()) {
     Fail("integer out of range");
@@ -230,20 +228,33 @@ int JsonRef::Int() const {
   return static_cast<int>(i);
 }
 
+int JsonRef::IntIn(long long lo, long long hi) const {
+  if (!value_->is_number_integer()) Expected("an integer");
+  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  if (value_->is_number_unsigned()) {
+    const auto u = value_->get<uint64_t>();
+    if (hi < 0 || u > static_cast<uint64_t>(hi) || (lo > 0 && u < static_cast<uint64_t>(lo))) Fail("expected an integer in " + range + ", got " + std::to_string(u));
+    return static_cast<int>(u);
+  }
+  const auto i = value_->get<int64_t>();
+  if (i < lo || i > hi) Fail("expected an integer in " + range + ", got " + std::to_string(i));
+  return static_cast<int>(i);
+}
+
 bool JsonRef::Bool() const {
-  if (!value_->is_boolean()) Fail("expected a boolean, got " + TypeName());
+  if (!value_->is_boolean()) Expected("true or false");
   return value_->get<bool>();
 }
 
 std::string JsonRef::String() const {
-  if (!value_->is_string()) Fail("expected a string, got " + TypeName());
+  if (!value_->is_string()) Expected("a string");
   return value_->get<std::string>();
 }
 
 std::vector<double> JsonRef::Numbers(size_t n) const {
-  const std::string expect = "expected " + std::to_string(n) + " numbers";
-  if (!value_->is_array()) Fail(expect + ", got " + TypeName());
-  if (value_->size() != n) Fail(expect + ", got " + std::to_string(value_->size()));
+  const std::string expect = std::to_string(n) + " numbers";
+  if (!value_->is_array()) Expected(expect);
+  if (value_->size() != n) Fail("expected " + expect + ", got " + std::to_string(value_->size()));
   std::vector<double> out;
   out.reserve(n);
   for (size_t i = 0; i < n; ++i) out.push_back((*this)[i].Number());
@@ -251,9 +262,9 @@ std::vector<double> JsonRef::Numbers(size_t n) const {
 }
 
 std::vector<int> JsonRef::Ints(size_t n) const {
-  const std::string expect = "expected " + std::to_string(n) + " integers";
-  if (!value_->is_array()) Fail(expect + ", got " + TypeName());
-  if (value_->size() != n) Fail(expect + ", got " + std::to_string(value_->size()));
+  const std::string expect = std::to_string(n) + " integers";
+  if (!value_->is_array()) Expected(expect);
+  if (value_->size() != n) Fail("expected " + expect + ", got " + std::to_string(value_->size()));
   std::vector<int> out;
   out.reserve(n);
   for (size_t i = 0; i < n; ++i) out.push_back((*this)[i].Int());

@@ -24,7 +24,7 @@ nlohmann::json ParseJsonStrict(std::string_view text, const std::string& source,
 
 // ParseJsonStrict; a syntax error throws std::runtime_error "<source>: JSON syntax error at line L,
 // column C (byte B): <parser message>".
-nlohmann::json ParseJsonText(std::string_view text, const std::string& source);
+nlohmann::json ParseJsonText(std::string_view text, const std::string& source, bool ignore_comments = false);
 
 // Reads and parses a file; a missing file or a syntax error throws std::runtime_error naming it.
 nlohmann::json ParseJsonFile(const std::filesystem::path& path);
@@ -39,6 +39,7 @@ class JsonRef {
 
   const nlohmann::json& value() const { return *value_; }
   const std::string& source() const { return source_; }
+  const std::string& path() const { return path_; }
   // "<file>: <path>" (just "<file>" at the root), the prefix of every message.
   std::string Where() const;
   // Throws std::runtime_error "<Where()>: <message>".
@@ -48,9 +49,12 @@ class JsonRef {
   JsonRef operator[](const std::string& key) const;
   // Object member `key`, or nullopt when absent (throws when this is not an object).
   std::optional<JsonRef> Find(const std::string& key) const;
+  bool Has(const std::string& key) const { return value_->is_object() && value_->contains(key); }
   // Array element `i` (throws when out of range or when this is not an array).
   JsonRef operator[](size_t i) const;
 
+  // Fails "expected <what>, got <DescribeJson(value)>".
+  [[noreturn]] void Expected(const std::string& what) const;
   void ExpectObject() const;
   // ExpectObject, and every member key is in `allowed`; otherwise fails with UnknownKeyMessage.
   void ExpectKeys(const std::vector<std::string>& allowed) const;
@@ -62,17 +66,23 @@ class JsonRef {
   // A number in [lo, hi]; else fails "expected a finite number in [lo, hi], got v".
   double NumberIn(double lo, double hi) const;
   int Int() const;             // a JSON integer that fits in int
+  // An integer in [lo, hi] (any JSON integer, 64-bit included, is compared exactly); else fails
+  // "expected an integer in [lo, hi], got v".
+  int IntIn(long long lo, long long hi) const;
   bool Bool() const;
   std::string String() const;
   std::vector<double> Numbers(size_t n) const;  // array of exactly n numbers
   std::vector<int> Ints(size_t n) const;        // array of exactly n integers
 
  private:
-  std::string TypeName() const;
   const nlohmann::json* value_;
   std::string source_;
   std::string path_;
 };
+
+// A value as "got ..." shows it: a scalar as JSON text (`"abc"`, `1.5`, `true`, `null`, cut at 40
+// characters), `an array of N`, `an object`.
+std::string DescribeJson(const nlohmann::json& value);
 
 // A decimal non-negative integer key such as "12"; throws "<where>: key \"x\": expected a
 // non-negative integer (im_id / obj_id)" otherwise. `what` names the key's meaning.

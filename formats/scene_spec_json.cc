@@ -3,11 +3,12 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
+
+#include "formats/atomic_file.h"
 
 namespace gtforge {
 namespace {
@@ -26,58 +27,30 @@ constexpr double kMinScale = 1e-6, kMaxScale = 1e6;       // model scale factors
 constexpr double kMinDepthScale = 1e-3, kMaxDepthScale = 1e3;  // mm per depth PNG unit
 constexpr double kMaxIntensity = 1e6;
 
-// Short rendering of a JSON value for "got ..." in messages.
-std::string Describe(const json& j) {
-  std::string s = j.dump();
-  if (s.size() > 40) s = s.substr(0, 37) + "...";
-  return s;
-}
-
 std::string Num(double v) {
   std::ostringstream os;
   os << v;
   return os.str();
 }
 
-// A JSON value with its key path, for messages.
-class Node {
+// A spec value with its key path: JsonRef's checked getters plus the spec's own kinds of number
+// (lengths and points in metres, colours, files relative to the spec).
+class Node : public JsonRef {
  public:
-  Node(const json& j, std::string path, const std::string& source)
-      : j_(&j), path_(std::move(path)), source_(&source) {}
+  explicit Node(const JsonRef& ref) : JsonRef(ref) {}
 
-  const json& j() const { return *j_; }
-  const std::string& path() const { return path_; }
+  const json& j() const { return value(); }
 
-  [[noreturn]] void Fail(const std::string& what) const {
-    throw std::runtime_error(*source_ + ": " + (path_.empty() ? "" : path_ + ": ") + what);
-  }
-  [[noreturn]] void Expected(const std::string& what) const {
-    Fail("expected " + what + ", got " + Describe(*j_));
-  }
-
-  bool Has(const char* key) const { return j_->contains(key); }
-  Node operator[](const char* key) const {
-    return Node(j_->at(key), path_.empty() ? key : path_ + "." + key, *source_);
-  }
-  Node At(size_t i) const { return Node((*j_)[i], path_ + "[" + std::to_string(i) + "]", *source_); }
+  Node operator[](const char* key) const { return Node(JsonRef::operator[](key)); }
+  Node At(size_t i) const { return Node(JsonRef::operator[](i)); }
 
   // Checks this is an object whose keys are all in `allowed`; suggests the nearest one.
-  void Object(const std::vector<std::string>& allowed) const {
-    if (!j_->is_object()) Expected("an object");
-    for (const auto& item : j_->items()) {
-      if (std::find(allowed.begin(), allowed.end(), item.key()) != allowed.end()) continue;
-      Node child(item.value(), path_.empty() ? item.key() : path_ + "." + item.key(), *source_);
-      child.Fail(UnknownKeyMessage(item.key(), allowed));
-    }
-  }
+  void Object(const std::vector<std::string>& allowed) const { ExpectKeys(allowed); }
   void Require(const char* key) const {
     if (!Has(key)) Fail("missing required key " + Quote(key));
   }
 
-  double Double() const {
-    if (!j_->is_number()) Expected("a number");
-    return j_->get<double>();
-  }
+  double Double() const { return Number(); }
   double Double(double lo, double hi, bool lo_open, bool hi_open) const {
     const double v = Double();
     const bool ok = (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
@@ -87,12 +60,7 @@ class Node {
   }
   // A number in [lo, hi]: "expected a finite number in [lo, hi], got v". The bounds keep every
   // value that reaches a ray, a pose or a depth conversion far from float overflow.
-  double InRange(double lo, double hi) const {
-    const double v = Double();
-    if (!(v >= lo && v <= hi))
-      Fail("expected a finite number in [" + Num(lo) + ", " + Num(hi) + "], got " + Num(v));
-    return v;
-  }
+  double InRange(double lo, double hi) const { return NumberIn(lo, hi); }
   double Positive() const {
     const double v = Double();
     if (!(v > 0)) Fail("must be > 0, got " + Num(v));
@@ -103,37 +71,8 @@ class Node {
     if (!(v >= 0)) Fail("must be >= 0, got " + Num(v));
     return v;
   }
-  long long Int() const {
-    if (!j_->is_number_integer()) Expected("an integer");
-    if (j_->is_number_unsigned() && j_->get<uint64_t>() > static_cast<uint64_t>(INT64_MAX))
-      Fail("integer too large");
-    return j_->get<long long>();
-  }
-  int Int(long long lo, long long hi) const {
-    const long long v = Int();
-    if (v < lo || v > hi)
-      Fail("must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-           std::to_string(v));
-    return static_cast<int>(v);
-  }
-  bool Bool() const {
-    if (!j_->is_boolean()) Expected("true or false");
-    return j_->get<bool>();
-  }
-  std::string String() const {
-    if (!j_->is_string()) Expected("a string");
-    return j_->get<std::string>();
-  }
-  size_t Array() const {
-    if (!j_->is_array()) Expected("an array");
-    return j_->size();
-  }
-  std::vector<double> Numbers(size_t n) const {
-    if (!j_->is_array() || j_->size() != n) Expected("an array of " + std::to_string(n) + " numbers");
-    std::vector<double> v(n);
-    for (size_t i = 0; i < n; ++i) v[i] = At(i).Double();
-    return v;
-  }
+  int Int(long long lo, long long hi) const { return IntIn(lo, hi); }
+  size_t Array() const { return ArraySize(); }
   Eigen::Vector2d Vec2() const {
     const auto v = Numbers(2);
     return {v[0], v[1]};
@@ -148,8 +87,7 @@ class Node {
   // Two sizes in metres, each in (0, kMaxCoordinate].
   Eigen::Vector2d PositiveVec2() const {
     const Eigen::Vector2d v = Vec2();
-    for (int i = 0; i < 2; ++i) At(i).Positive();
-    for (int i = 0; i < 2; ++i) At(i).InRange(0, kMaxCoordinate);
+    for (int i = 0; i < 2; ++i) At(i).Length();
     return v;
   }
   // A length in metres in (0, kMaxCoordinate].
@@ -174,11 +112,6 @@ class Node {
     if (!fs::is_regular_file(p, ec)) Fail("file not found: " + p.string());
     return p.string();
   }
-
- private:
-  const json* j_;
-  std::string path_;
-  const std::string* source_;
 };
 
 constexpr double kRotationTolerance = 1e-4;
@@ -325,7 +258,7 @@ SceneSpec ParseSceneSpecJson(const json& spec, const fs::path& base_dir,
                              const std::string& source_name) {
   SceneSpec s;
   s.source = source_name;
-  const Node root(spec, "", s.source);
+  const Node root(JsonRef(spec, s.source));
   root.Object({"seed", "scenes", "frames_per_scene", "split", "camera", "depth_scale", "models",
                "distractors", "support", "objects", "placement", "cameras", "lights", "ambient",
                "background", "render"});
@@ -341,7 +274,7 @@ SceneSpec ParseSceneSpecJson(const json& spec, const fs::path& base_dir,
     const bool ok = !s.split.empty() && std::all_of(s.split.begin(), s.split.end(), [](char ch) {
       return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-';
     });
-    if (!ok) n.Fail("expected a folder name of letters, digits, '_' or '-', got " + Describe(n.j()));
+    if (!ok) n.Fail("expected a folder name of letters, digits, '_' or '-', got " + DescribeJson(n.j()));
   }
   root.Require("camera");
   s.camera = ParseCamera(root["camera"]);
@@ -459,7 +392,7 @@ SceneSpec ParseSceneSpecJson(const json& spec, const fs::path& base_dir,
       const Node f = root["frames_per_scene"];
       if (f.Int(1, 999999) != poses)
         f.Fail("must equal the number of explicit camera poses (" + std::to_string(poses) +
-               "), got " + std::to_string(f.Int()) + "; leave it out");
+               "), got " + std::to_string(f.Int(1, 999999)) + "; leave it out");
     }
     s.frames_per_scene = poses;
   } else if (root.Has("frames_per_scene")) {
@@ -505,25 +438,9 @@ SceneSpec ParseSceneSpecJson(const json& spec, const fs::path& base_dir,
 
 SceneSpec ParseSceneSpec(const fs::path& spec_file) {
   const std::string source = spec_file.string();
-  std::ifstream in(spec_file, std::ios::binary);
-  if (!in) throw std::runtime_error(source + ": cannot open the scene spec");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
-  json j;
-  try {
-    j = ParseJsonStrict(text, source, /*ignore_comments=*/true);
-  } catch (const json::parse_error& e) {
-    const size_t end = std::min<size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
-    const size_t line = 1 + std::count(text.begin(), text.begin() + end, '\n');
-    const size_t last_nl = text.rfind('\n', end == 0 ? 0 : end - 1);
-    const size_t column = last_nl == std::string::npos || end == 0 ? end + 1 : end - last_nl;
-    std::string what = e.what();
-    const size_t colon = what.find(": ");  // drop "[json.exception...] parse error at ...: "
-    if (colon != std::string::npos) what = what.substr(colon + 2);
-    throw std::runtime_error(source + ":" + std::to_string(line) + ":" + std::to_string(column) +
-                             ": invalid JSON (line " + std::to_string(line) + "): " + what);
-  }
+  std::error_code ec;
+  if (!fs::is_regular_file(spec_file, ec)) throw std::runtime_error(source + ": cannot open the scene spec");
+  const json j = ParseJsonText(ReadFileBytes(spec_file), source, /*ignore_comments=*/true);
   fs::path base = spec_file.parent_path();
   if (base.empty()) base = ".";
   return ParseSceneSpecJson(j, fs::absolute(base), source);

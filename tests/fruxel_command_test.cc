@@ -223,11 +223,11 @@ TEST(FruxelCommandTest, ConvertToVoxelsAndBack) {
   WriteFileAtomic(dir / "loose.npy", ReadFileBytes(f));
   const int before = CountFiles(dir.path());
   r = RunGtforge("fruxel convert " + Q(dir / "loose.npy") + " --to voxel -o " + Q(dir / "x.npy"));
-  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.exit_code, 2);  // a missing option: usage error
   EXPECT_NE(r.output.find("loose.npy: the voxel conversion needs the camera"), std::string::npos) << r.output;
   r = RunGtforge("fruxel convert " + Q(dir / "v.npz") + " --from-voxel --K 200,200,79.5,59.5 --downsample 4 "
                  "--fruxel-dims 40,30,64 --voxel-dims 1,2,3 -o " + Q(dir / "x.npy"));
-  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("does not match --voxel-dims"), std::string::npos) << r.output;
   r = RunGtforge("fruxel convert " + Q(f) + " --to voxel --voxel-size -1 -o " + Q(dir / "x.npy"));
   EXPECT_EQ(r.exit_code, 1);

@@ -176,7 +176,7 @@ TEST(SceneSpec, ValidationErrorsNameKeyPathAndRange) {
       {"fx <= 0", [](json& j) { j["camera"]["K"][0] = 0; }, {"camera.K[0]", "fx must be > 0"}},
       {"fy <= 0", [](json& j) { j["camera"]["K"][4] = -5; }, {"camera.K[4]", "fy must be > 0"}},
       {"K last row", [](json& j) { j["camera"]["K"][8] = 2; }, {"camera.K", "[fx, 0, cx, 0, fy, cy, 0, 0, 1]"}},
-      {"K size", [](json& j) { j["camera"]["K"] = {1, 2}; }, {"camera.K: expected an array of 9 numbers"}},
+      {"K size", [](json& j) { j["camera"]["K"] = {1, 2}; }, {"camera.K: expected 9 numbers, got 2"}},
       {"K and fov", [](json& j) { j["camera"]["fov_deg"] = 60; }, {"camera: give exactly one of"}},
       {"fov range", [](json& j) { j["camera"].erase("K"); j["camera"]["fov_deg"] = 180; },
        {"camera.fov_deg", "(0, 180)"}},
@@ -218,7 +218,7 @@ TEST(SceneSpec, ValidationErrorsNameKeyPathAndRange) {
       {"object both forms", [](json& j) {
          j["objects"][0]["world_from_model"] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
        }, {"objects[0]: give either world_from_model"}},
-      {"object t size", [](json& j) { j["objects"][0]["t"] = {0, 0}; }, {"objects[0].t: expected an array of 3 numbers"}},
+      {"object t size", [](json& j) { j["objects"][0]["t"] = {0, 0}; }, {"objects[0].t: expected 3 numbers, got 2"}},
       {"elevation 0", [](json& j) { j["cameras"]["elevation_deg"] = {0, 50}; }, {"cameras.elevation_deg[0]", "(0, 90]"}},
       {"elevation order", [](json& j) { j["cameras"]["elevation_deg"] = {60, 50}; }, {"cameras.elevation_deg", "min must be <= max"}},
       {"distance order", [](json& j) { j["cameras"]["distance"] = {1.0, 0.5}; }, {"cameras.distance", "min must be <= max"}},
@@ -267,8 +267,7 @@ TEST(SceneSpec, SyntaxErrorNamesFileAndLine) {
   } catch (const std::runtime_error& e) {
     const std::string msg = e.what();
     if (std::getenv("GTFORGE_SHOW_MESSAGES")) std::cerr << msg << "\n";
-    EXPECT_EQ(msg.rfind(p.string() + ":3:", 0), 0u) << msg;
-    EXPECT_NE(msg.find("line 3"), std::string::npos) << msg;
+    EXPECT_EQ(msg.rfind(p.string() + ": JSON syntax error at line 3, column 13", 0), 0u) << msg;
   }
 }
 

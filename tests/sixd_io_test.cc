@@ -225,7 +225,7 @@ TEST(SixdIo, ErrorsNameFileLineAndKey) {
 
   WriteFileAtomic(dir / "camera.yml", "{cx: 1, cy: 1, fx: abc, fy: 1, height: 1, width: 1}\n");
   msg = ErrorOf([&] { ReadSixdCamera(dir / "camera.yml"); });
-  EXPECT_NE(msg.find("camera.yml: fx: expected a number, got a string \"abc\""), std::string::npos) << msg;
+  EXPECT_NE(msg.find("camera.yml: fx: expected a number, got \"abc\""), std::string::npos) << msg;
 }
 
 TEST(SixdIo, YamlNumbersAlwaysReadAsFloats) {

@@ -56,7 +56,7 @@ void AddArucoBoardCommand(CLI::App& aruco, int& exit_code) {
     ArucoBoardSpec board;
     board.dictionary = a->dictionary;
     if (std::sscanf(a->markers.c_str(), "%dx%d", &board.markers_x, &board.markers_y) != 2)
-      throw CLI::ValidationError("--markers", "expected X x Y like 5x7, got " + a->markers);
+      throw UsageError("--markers: expected X x Y like 5x7, got " + a->markers);
     board.marker_length = a->marker_mm / 1000;
     board.marker_separation = a->separation_mm / 1000;
     board.first_id = a->first_id;
@@ -65,7 +65,7 @@ void AddArucoBoardCommand(CLI::App& aruco, int& exit_code) {
     if (image_path.extension() != ".png") throw UsageError(a->output + ": the board image must be a .png");
     const fs::path spec_path = a->spec.empty() ? fs::path(image_path).replace_extension(".json") : fs::path(a->spec);
     if (image_path.lexically_normal() == spec_path.lexically_normal())
-      throw CLI::ValidationError("--spec", "must differ from the board image " + a->output);
+      throw UsageError("--spec: must differ from the board image " + a->output);
     StagedFile image_out(image_path, a->overwrite), spec_out(spec_path, a->overwrite);
     const double px_per_metre = a->dpi / 0.0254;
     const int margin_px = static_cast<int>(std::lround(a->margin_mm / 1000 * px_per_metre));

@@ -6,15 +6,9 @@
 #include <functional>
 #include <stdexcept>
 
-namespace gtforge {
+#include "tools/pipelines/usage_error.h"
 
-// A command line that cannot be run as given (options that exclude or need each other, a value a
-// pipeline rejects as an option): one line on stderr, exit code 2. Bad input files are errors
-// of their own (exit 1).
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace gtforge {
 
 // Parses argv, runs the chosen subcommand, and turns exceptions into one-line messages.
 // Exit codes (DESIGN.md §2): 0 ok, 1 runtime or input error, 2 usage error, 3 validation problems.

@@ -67,11 +67,7 @@ void PrintTable(const std::vector<ThresholdDetResult>& results) {
 
 
 int RunEvalDetCommand(const EvalDetArgs& a) {
-  try {
-    CheckEvalDetOptions(a);
-  } catch (const std::invalid_argument& e) {
-    throw CLI::ValidationError(e.what());
-  }
+  CheckEvalDetOptions(a);  // UsageError (exit 2) for bad --iou
   const EvalDetReport r = RunEvalDet(a);
   for (const std::string& w : r.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   std::printf("ground truth: %s (%zu scenes, %zu boxes", a.gt.c_str(), r.scenes, r.gt_boxes);

@@ -47,7 +47,7 @@ void AddFruxelCommand(CLI::App& app, int& exit_code) {
     if (!cmd->get_subcommands().empty()) return;
     if (a->dataset.empty()) throw CLI::RequiredError("dataset");
     if (a->dataset == "bench" && !fs::exists(a->dataset))
-      throw std::invalid_argument("fruxel: the benchmark moved: run `gtforge bench fruxel`");
+      throw UsageError("fruxel: the benchmark moved: run `gtforge bench fruxel`");
     FruxelDatasetOptions o = ToFruxelDatasetOptions(*f, "--");
     o.dataset = a->dataset;
     o.slicer.threads = a->threads;

@@ -22,7 +22,7 @@ struct FruxelCliArgs {
 void AddFruxelCliOptions(CLI::App* cmd, const std::shared_ptr<FruxelCliArgs>& args, const std::string& prefix);
 
 // The dataset-pass options (dataset, threads and overwrite filled by the caller), checked
-// with CheckFruxelDatasetOptions; throws UsageError (option combinations) or std::invalid_argument (values) naming the option.
+// with CheckFruxelDatasetOptions; throws UsageError naming the option.
 FruxelDatasetOptions ToFruxelDatasetOptions(const FruxelCliArgs& args, const std::string& prefix);
 
 // `gtforge fruxel convert` and `gtforge fruxel show` (fruxel_convert_command.cc), added under

@@ -17,7 +17,7 @@ struct KeypointsArgs : KeypointsExportOptions {
 
 int RunKeypoints(const KeypointsArgs& a) {
   if (a.output.empty() && fs::exists(a.input) && !fs::is_directory(a.input))
-    throw CLI::ValidationError("-o,--output", "required when the input is a mesh file");
+    throw UsageError("-o,--output: required when the input is a mesh file");
   const KeypointsExportSummary r = RunKeypointsExport(a);
   for (const auto& [obj_id, m] : r.keypoints)
     std::printf("obj %d: %zu keypoints + centre on %d %s from %s\n", obj_id, m.fps.size(), m.point_count,

@@ -70,12 +70,12 @@ void AddRenderCommand(CLI::App& app, int& exit_code) {
   cmd->callback([args, fruxel, fruxel_group, rgb_opt, labels_opt, first_opt, &exit_code] {
     const bool scannet = args->layout == "scannet";
     if (scannet) {
-      if (args->resume) throw CLI::ValidationError("--resume", "not supported with --layout scannet");
-      if (args->fruxel) throw CLI::ValidationError("--fruxel", "needs --layout bop");
-      if (rgb_opt->count()) throw CLI::ValidationError("--rgb-format", "--layout scannet always stores JPEG colour");
+      if (args->resume) throw UsageError("--resume: not supported with --layout scannet");
+      if (args->fruxel) throw UsageError("--fruxel: needs --layout bop");
+      if (rgb_opt->count()) throw UsageError("--rgb-format: --layout scannet always stores JPEG colour");
     } else {
       for (const CLI::Option* opt : {labels_opt, first_opt})
-        if (opt->count()) throw CLI::ValidationError(opt->get_name(), "only applies to --layout scannet");
+        if (opt->count()) throw UsageError(opt->get_name() + ": only applies to --layout scannet");
     }
     const SceneSpec spec = ParseSceneSpec(args->spec);
     const DatasetGenerator generator(spec);
@@ -105,11 +105,7 @@ void AddRenderCommand(CLI::App& app, int& exit_code) {
       fo = ToFruxelDatasetOptions(*fruxel, "--fruxel-");
       fo.slicer.threads = args->threads;
       fo.overwrite = args->overwrite || args->resume;
-      try {
-        CheckFruxelPassOfRender(fo, generator);
-      } catch (const std::invalid_argument& e) {  // a --fruxel-* value the grid cannot take
-        throw UsageError(e.what());
-      }
+      CheckFruxelPassOfRender(fo, generator);  // UsageError for a --fruxel-* value the grid cannot take
     }
     GeneratorOptions o;
     o.output = args->output;

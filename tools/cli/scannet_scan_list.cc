@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "formats/scannet_io.h"
+#include "tools/pipelines/usage_error.h"
 
 namespace gtforge {
 
@@ -19,7 +20,7 @@ void AddScannetScanOptions(CLI::App* cmd, ScannetScanArgs& args) {
 
 std::vector<ScannetScanFolder> ResolveScannetScans(const std::string& command, const ScannetScanArgs& args) {
   if (args.scans.empty() == args.scans_root.empty())
-    throw CLI::ValidationError(command, "give either SCAN_DIR... or --scans-root DIR --split FILE");
+    throw UsageError(command + ": give either SCAN_DIR... or --scans-root DIR --split FILE");
   std::vector<ScannetScanFolder> out;
   if (!args.scans_root.empty()) {
     for (const std::string& s : ReadScannetSplit(args.split)) out.push_back({s, fs::path(args.scans_root) / s});

@@ -18,6 +18,7 @@
 #include "formats/ply_writer.h"
 #include "render/ray_scene.h"
 #include "tools/pipelines/board_objects.h"
+#include "tools/pipelines/usage_error.h"
 
 namespace gtforge {
 
@@ -213,8 +214,8 @@ BoardCaptureOptions RunArucoSimulate(const ArucoSimulateOptions& options, Progre
   o.occluded_frames = a->occluded;
   for (int f : o.occluded_frames)
     if (f < 0 || f >= o.frames)
-      throw std::runtime_error("--occluded: frame " + std::to_string(f) + " is not in 0.." + std::to_string(o.frames - 1));
-  if (o.min_distance > o.max_distance) throw std::runtime_error("--min-distance is larger than --max-distance");
+      throw UsageError("--occluded: frame " + std::to_string(f) + " is not in 0.." + std::to_string(o.frames - 1));
+  if (o.min_distance > o.max_distance) throw UsageError("--min-distance is larger than --max-distance");
   o.camera.fx = o.camera.fy = a->fx;
   o.camera.cx = (o.camera.width - 1) / 2.0;
   o.camera.cy = (o.camera.height - 1) / 2.0;

@@ -10,6 +10,7 @@
 #include "formats/output_folder.h"
 #include "formats/pr_curve_png.h"
 #include "libdata/scannet_det_classes.h"
+#include "tools/pipelines/usage_error.h"
 
 namespace gtforge {
 
@@ -22,12 +23,12 @@ std::string IouTag(double iou) {
 }
 
 void CheckEvalDetOptions(const EvalDetOptions& o) {
-  if (o.iou.empty()) throw std::invalid_argument("--iou: expected at least one threshold in [0, 1)");
+  if (o.iou.empty()) throw UsageError("--iou: expected at least one threshold in [0, 1)");
   std::set<std::string> tags;
   for (double t : o.iou) {
-    if (!(t >= 0 && t < 1)) throw std::invalid_argument("--iou: thresholds must be in [0, 1), got " + std::to_string(t));
+    if (!(t >= 0 && t < 1)) throw UsageError("--iou: thresholds must be in [0, 1), got " + std::to_string(t));
     if (!tags.insert(IouTag(t)).second)
-      throw std::invalid_argument("--iou: thresholds must differ in their first two decimals");
+      throw UsageError("--iou: thresholds must differ in their first two decimals");
   }
 }
 

@@ -31,7 +31,7 @@ struct EvalDetReport {
 // "0.25": the threshold as it appears in file names (pr_curve_iou0.25.png) and tables.
 std::string IouTag(double iou);
 
-// Throws std::invalid_argument naming --iou for a threshold outside [0, 1) or two that share a tag.
+// Throws UsageError naming --iou for a threshold outside [0, 1) or two that share a tag.
 void CheckEvalDetOptions(const EvalDetOptions& options);
 
 // Reads both inputs (throwing naming the file), evaluates and writes the metrics files.

@@ -16,6 +16,7 @@
 #include "formats/npy.h"
 #include "formats/npz.h"
 #include "formats/output_folder.h"
+#include "tools/pipelines/usage_error.h"
 
 namespace gtforge {
 
@@ -130,19 +131,23 @@ const char* LabelsName(FruxelLabels labels) {
 
 void CheckFruxelDatasetOptions(const FruxelDatasetOptions& o, const PinholeCamera& image) {
   if (!o.scene_output && o.zgan_dir.empty())
-    throw std::invalid_argument("fruxel: nothing to write (scene output off and no --zgan folder)");
+    throw UsageError("fruxel: nothing to write (scene output off and no --zgan folder)");
   FruxelGrid g;
   g.z_near = o.z_near;
   g.z_far = o.z_far;
   g.slices = o.slices;
   g.downsample = o.downsample;
   g.camera = image;
-  g.Check();
+  try {
+    g.Check();
+  } catch (const std::invalid_argument& e) {  // a grid option out of range
+    throw UsageError(e.what());
+  }
   const FruxelOptions& s = o.slicer;
   if (s.rule == FruxelOptions::Rule::kSupersample && (s.samples < 1 || s.samples > 16))
-    throw std::invalid_argument("fruxel: samples must be in [1, 16] (got " + std::to_string(s.samples) + ")");
+    throw UsageError("fruxel: samples must be in [1, 16] (got " + std::to_string(s.samples) + ")");
   if (s.store_fraction && (s.rule != FruxelOptions::Rule::kSupersample || s.labels != FruxelLabels::kOccupancy))
-    throw std::invalid_argument("fruxel: fractions need the supersample rule and occupancy labels");
+    throw UsageError("fruxel: fractions need the supersample rule and occupancy labels");
 }
 
 FruxelDatasetSummary RunFruxelDataset(const FruxelDatasetOptions& o, ProgressReporter& reporter) {
@@ -266,8 +271,8 @@ void CheckFruxelPassOfRender(const FruxelDatasetOptions& o, const DatasetGenerat
   const SceneSpec& spec = generator.spec();
   try {
     CheckFruxelDatasetOptions(o, spec.camera);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("--fruxel: ") + e.what());
+  } catch (const UsageError& e) {
+    throw UsageError(std::string("--fruxel: ") + e.what());
   }
   CheckFruxelZganOutput(o);
   for (size_t i = 0; i < spec.models.size() && !o.open_mesh_drop; ++i) {

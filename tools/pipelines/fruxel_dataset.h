@@ -45,14 +45,14 @@ struct FruxelDatasetSummary {
   double seconds = 0;
 };
 
-// Runs the whole dataset; throws std::runtime_error / std::invalid_argument (one line, naming the
-// file or parameter) before anything is written when the input is bad.
+// Runs the whole dataset; throws std::runtime_error (a bad input file) or UsageError (an option the
+// dataset cannot take), one line naming the file or option, before anything is written.
 FruxelDatasetSummary RunFruxelDataset(const FruxelDatasetOptions& options,
                                       ProgressReporter& progress = SilentProgress());
 
 // The grid for `image` (near, far, slices, downsample dividing the image size) and the slicer
 // options (samples in [1, 16], fraction only with supersampled occupancy), without touching any
-// file; throws std::invalid_argument naming the parameter. RunFruxelDataset checks them too.
+// file; throws UsageError naming the parameter. RunFruxelDataset checks them too.
 void CheckFruxelDatasetOptions(const FruxelDatasetOptions& options, const PinholeCamera& image);
 
 // Refuses (std::runtime_error) a Z-GAN folder whose FruxelModels/ or ColorImages/ may not be
@@ -61,7 +61,7 @@ void CheckFruxelDatasetOptions(const FruxelDatasetOptions& options, const Pinhol
 void CheckFruxelZganOutput(const FruxelDatasetOptions& options);
 
 // For `render --fruxel`, before anything is rendered: the pass's options against the spec's
-// camera (std::invalid_argument prefixed "--fruxel: "), the Z-GAN folder, and that every model of
+// camera (UsageError prefixed "--fruxel: "), the Z-GAN folder, and that every model of
 // the spec bounds a volume (unless open_mesh_drop), naming the model file.
 void CheckFruxelPassOfRender(const FruxelDatasetOptions& options, const DatasetGenerator& generator);
 

@@ -15,6 +15,7 @@
 #include "formats/npz.h"
 #include "formats/output_folder.h"
 #include "libdata/fruxel_convert.h"
+#include "tools/pipelines/usage_error.h"
 
 namespace gtforge {
 
@@ -67,9 +68,10 @@ FruxelGrid ResolveGrid(const FruxelGridSource& a, const std::string& file, int W
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(json_path + ": " + e.what());
   }
-  if (g.downsample < 1) throw std::invalid_argument("fruxel: --downsample must be >= 1");
+  if (a.downsample && *a.downsample < 1) throw UsageError("fruxel: --downsample must be >= 1");
+  if (g.downsample < 1) throw std::runtime_error(json_path + ": fruxel.downsample must be >= 1");
   const int iw = W * g.downsample, ih = H * g.downsample;
-  if (!a.K.empty() && a.fov_deg != 0) throw std::invalid_argument("fruxel: give --K or --fov, not both");
+  if (!a.K.empty() && a.fov_deg != 0) throw UsageError("fruxel: give --K or --fov, not both");
   if (!a.K.empty()) {
     g.camera = PinholeCamera::FromK((Eigen::Matrix3d() << a.K[0], 0, a.K[2], 0, a.K[1], a.K[3], 0, 0, 1).finished(), iw, ih);
   } else if (a.fov_deg != 0) {
@@ -77,8 +79,8 @@ FruxelGrid ResolveGrid(const FruxelGridSource& a, const std::string& file, int W
   } else if (meta.K) {
     g.camera = PinholeCamera::FromK(*meta.K, iw, ih);
   } else if (need_camera) {
-    throw std::invalid_argument((file.empty() ? std::string("fruxel") : file) +
-                                ": the voxel conversion needs the camera: --K fx,fy,cx,cy or --fov DEG "
+    throw UsageError((file.empty() ? std::string("fruxel") : file) +
+                     ": the voxel conversion needs the camera: --K fx,fy,cx,cy or --fov DEG "
                                 "(found automatically for {scene}/fruxel/{im_id}.npy in a gtforge scene folder)");
   } else {
     g.camera = PinholeCamera::FromK(Eigen::Matrix3d::Identity(), iw, ih);  // only the grid size matters
@@ -165,10 +167,10 @@ FruxelConvertSummary RunFruxelConvert(const FruxelConvertOptions& options) {
   FruxelConvertSummary summary;
   StagedFile out(a->output, a->overwrite);  // checked now, published at the end
   if (a->from_voxel) {
-    if (a->fruxel_dims.empty()) throw std::invalid_argument("fruxel convert: --from-voxel needs --fruxel-dims W,H,D");
-    if (png) throw std::invalid_argument(a->output + ": a fruxel volume is written as .npy or .npz");
+    if (a->fruxel_dims.empty()) throw UsageError("fruxel convert: --from-voxel needs --fruxel-dims W,H,D");
+    if (png) throw UsageError(a->output + ": a fruxel volume is written as .npy or .npz");
     for (int d : a->fruxel_dims)
-      if (d <= 0) throw std::invalid_argument("fruxel convert: --fruxel-dims must be positive");
+      if (d <= 0) throw UsageError("fruxel convert: --fruxel-dims must be positive");
     const NpyArray arr = ReadNpyOrNpz(a->input);
     VoxelVolume vox;
     vox.labels = Labels(arr, a->input, "(NY, NX, NZ)");
@@ -177,8 +179,8 @@ FruxelConvertSummary RunFruxelConvert(const FruxelConvertOptions& options) {
     VoxelGridSource va = a->voxel;
     const std::vector<int> shape_dims{int(arr.shape[1]), int(arr.shape[0]), int(arr.shape[2])};
     if (!va.dims.empty() && va.dims != shape_dims)
-      throw std::invalid_argument(a->input + ": shape (" + std::to_string(arr.shape[0]) + ", " + std::to_string(arr.shape[1]) +
-                                  ", " + std::to_string(arr.shape[2]) + ") does not match --voxel-dims (NY, NX, NZ order)");
+      throw UsageError(a->input + ": shape (" + std::to_string(arr.shape[0]) + ", " + std::to_string(arr.shape[1]) +
+                       ", " + std::to_string(arr.shape[2]) + ") does not match --voxel-dims (NY, NX, NZ order)");
     va.dims = shape_dims;
     vox.grid = ResolveVoxelGrid(va, g);
     const FruxelVolume f = VoxelsToFruxel(vox, g);
@@ -193,14 +195,14 @@ FruxelConvertSummary RunFruxelConvert(const FruxelConvertOptions& options) {
   const LoadedFruxel in = LoadFruxel(a->input, a->grid, a->to == FruxelTarget::kVoxel);
   const FruxelVolume& v = in.volume;
   if (a->to == FruxelTarget::kVoxel) {
-    if (png) throw std::invalid_argument(a->output + ": a voxel grid is written as .npy or .npz");
+    if (png) throw UsageError(a->output + ": a voxel grid is written as .npy or .npz");
     const VoxelGrid grid = ResolveVoxelGrid(a->voxel, v.grid);
     const VoxelVolume vox = FruxelToVoxels(v, grid);
     WriteLabels(out.path().string(), in.dtype, {size_t(grid.ny), size_t(grid.nx), size_t(grid.nz)}, vox.labels, "voxels");
     for (uint16_t l : vox.labels) summary.nonzero += l != 0;
     summary.voxel_grid = grid;
   } else if (a->to == FruxelTarget::kSilhouette) {
-    if (!png) throw std::invalid_argument(a->output + ": a silhouette is written as .png");
+    if (!png) throw UsageError(a->output + ": a silhouette is written as .png");
     Image8 s = FruxelSilhouette(v);
     for (auto& x : s.data) x = x ? 255 : 0;
     WritePng(out.path(), s);
@@ -222,7 +224,7 @@ FruxelConvertSummary RunFruxelConvert(const FruxelConvertOptions& options) {
 
 FruxelShowSummary RunFruxelShow(const FruxelShowOptions& options) {
   const FruxelShowOptions* a = &options;
-  if (!HasExtension(a->output, ".png")) throw std::invalid_argument(a->output + ": fruxel show writes a .png");
+  if (!HasExtension(a->output, ".png")) throw UsageError(a->output + ": fruxel show writes a .png");
   const LoadedFruxel in = LoadFruxel(a->input, a->grid, false);
   const FruxelVolume& v = in.volume;
   Image8 rgb;

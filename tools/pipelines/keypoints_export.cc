@@ -8,6 +8,7 @@
 #include "formats/keypoints_io.h"
 #include "formats/mesh_io.h"
 #include "formats/output_folder.h"
+#include "tools/pipelines/usage_error.h"
 
 namespace gtforge {
 
@@ -46,7 +47,7 @@ KeypointsExportSummary RunKeypointsExport(const KeypointsExportOptions& a) {
   const double scale = units == "mm" ? 0.001 : 1.0;
   const std::map<int, fs::path> paths = dataset ? DatasetModels(a.input) : std::map<int, fs::path>{{a.obj_id, a.input}};
   const fs::path out = !a.output.empty() ? fs::path(a.output) : dataset ? fs::path(a.input) / "models" : fs::path();
-  if (out.empty()) throw std::invalid_argument("-o,--output: required when the input is a mesh file");
+  if (out.empty()) throw UsageError("-o,--output: required when the input is a mesh file");
   // Checked now, published by Commit() once every model is done. The default OUT is the input
   // dataset's models/ folder: its files are parts of the dataset (one manifest, at its root),
   // which may be the working folder.

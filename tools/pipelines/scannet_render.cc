@@ -15,6 +15,7 @@
 #include "formats/scannet_scan_writer.h"
 #include "formats/sens_io.h"
 #include "libdata/random.h"
+#include "tools/pipelines/usage_error.h"
 
 namespace gtforge {
 
@@ -141,7 +142,7 @@ GenerationSummary RenderScannetScans(const DatasetGenerator& g, const ScannetRen
                                o.labels_tsv.string());
   }
   if (o.first_scene < 0 || o.first_scene + spec.num_scenes > 10000)
-    throw std::invalid_argument("--first-scene: scene numbers must stay in 0..9999, got " +
+    throw UsageError("--first-scene: scene numbers must stay in 0..9999, got " +
                                 std::to_string(o.first_scene) + ".." + std::to_string(o.first_scene + spec.num_scenes - 1));
   std::vector<ScenePlan> plans;
   std::vector<std::string> names;
