@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages gtforge needs to build, test and run its demo.
 # clang + libclang-rt-14-dev: the libFuzzer targets (scripts/fuzz.sh; it uses ccache when installed).
+# slurm-wlm + munge: `gtforge slurm render`'s cluster test (tests/slurm_cluster_test.sh starts its own
+# one-node Slurm; nothing is started at install time by gtforge).
 # Run as root (or with sudo). Safe to run again: apt-get skips what is installed.
 set -euo pipefail
 SUDO=""
@@ -12,6 +14,7 @@ PACKAGES=(
   libcli11-dev nlohmann-json3-dev libgtest-dev libyaml-cpp-dev
   zlib1g-dev libjpeg-dev libspng-dev assimp-testmodels python3-numpy
   clang libclang-rt-14-dev
+  slurm-wlm munge
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

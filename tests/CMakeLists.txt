@@ -18,3 +18,8 @@ foreach(source ${GTFORGE_TEST_SOURCES})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endforeach()
 add_subdirectory(fuzz)
+# A real one-node Slurm (slurm-wlm + munge, started and stopped by the script): gtforge slurm
+# render's 4-task array and merge job against the unsharded render (issue 14). Needs root.
+add_test(NAME slurm_cluster COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_cluster_test.sh
+  $<TARGET_FILE:gtforge> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_cluster PROPERTIES TIMEOUT 420)

@@ -44,6 +44,8 @@ int RunCli(int argc, char** argv) {
   AddExportCommand(app, exit_code);
   AddBoxesCommand(app, exit_code);
   AddArucoCommand(app, exit_code);
+  AddMergeCommand(app, exit_code);
+  AddSlurmCommand(app, exit_code);
   AddBenchCommand(app, exit_code);
   try {
     app.parse(argc, argv);

@@ -32,5 +32,7 @@ void AddBoxesCommand(CLI::App& app, int& exit_code);
 // `scannet images` under the `scannet` command (AddScannetCommand calls it).
 void AddScannetImagesCommand(CLI::App& scannet, int& exit_code);
 void AddArucoCommand(CLI::App& app, int& exit_code);
+void AddMergeCommand(CLI::App& app, int& exit_code);  // tools/cli/merge_command.cc
+void AddSlurmCommand(CLI::App& app, int& exit_code);  // tools/cli/slurm_command.cc
 
 }  // namespace gtforge

@@ -23,6 +23,7 @@ void AddRenderCommand(CLI::App& app, int& exit_code) {
       "Examples:\n"
       "  gtforge render samples/scene.json -o out/demo\n"
       "  gtforge render samples/scene.json -o out/demo --resume      # after an interruption\n"
+      "  gtforge render samples/scene.json -o out/big --shard 3/8    # task 3 of 8 (then: gtforge merge out/big)\n"
       "  gtforge render samples/scene.json -o out/sixd --layout sixd  # SIXD 2017 YAML layout\n"
       "  gtforge render samples/scene.json -o out/demo --fruxel --fruxel-slices 64 --fruxel-zgan out/zgan\n"
       "  gtforge render samples/scannet_scene.json -o out/synth --layout scannet --first-scene 1\n"
@@ -36,7 +37,7 @@ void AddRenderCommand(CLI::App& app, int& exit_code) {
       "  are unannotated. Then: gtforge scannet export out/synth/scans/scene0001_00 -o out/synth_votenet\n"
       "Exit codes: 0 ok, 1 bad input or runtime error (nothing partial is written), 2 usage error.");
   struct Args {
-    std::string spec, output, layout = "bop", rgb_format = "png", labels;
+    std::string spec, output, layout = "bop", rgb_format = "png", labels, shard;
     int threads = DefaultThreadCount(), first_scene = 0;
     bool resume = false, overwrite = false, quiet = false;
     int stop_after = -1;
@@ -57,6 +58,10 @@ void AddRenderCommand(CLI::App& app, int& exit_code) {
                                     "--layout scannet: number of the first scene (scene{N:04d}_00)")
                         ->check(CLI::NonNegativeNumber);
   cmd->add_option("-j,--threads", args->threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
+  cmd->add_option("--shard", args->shard,
+                  "I/N: render only task I of N (0 <= I < N): the scenes s with s mod N == I, into "
+                  "OUT/shards/shard-IIII-of-NNNN/; once all N are done, `gtforge merge OUT` makes them the dataset "
+                  "the unsharded run writes, byte for byte (`gtforge slurm render` runs it as a Slurm job array)");
   cmd->add_flag("--resume", args->resume, "continue an interrupted run in the same folder");
   cmd->add_flag("--overwrite", args->overwrite, "replace a dataset gtforge wrote (refused if the folder holds anything else; the old one stays until the new one is complete)");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress output");
@@ -72,6 +77,7 @@ void AddRenderCommand(CLI::App& app, int& exit_code) {
     if (scannet) {
       if (args->resume) throw CLI::ValidationError("--resume", "not supported with --layout scannet");
       if (args->fruxel) throw CLI::ValidationError("--fruxel", "needs --layout bop");
+      if (!args->shard.empty()) throw CLI::ValidationError("--shard", "not supported with --layout scannet");
       if (rgb_opt->count()) throw CLI::ValidationError("--rgb-format", "--layout scannet always stores JPEG colour");
     } else {
       for (const CLI::Option* opt : {labels_opt, first_opt})
@@ -119,6 +125,16 @@ void AddRenderCommand(CLI::App& app, int& exit_code) {
     o.overwrite = args->overwrite;
     o.rgb_format = args->rgb_format == "jpg" ? RgbFormat::kJpg : RgbFormat::kPng;
     o.stop_after_frames = args->stop_after;
+    if (!args->shard.empty()) {
+      try {
+        o.shard = ParseShard(args->shard);
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(e.what());
+      }
+      if (args->fruxel && !fruxel->zgan.empty())
+        throw UsageError("--fruxel-zgan writes one folder for the whole dataset, so not with --shard (run `gtforge "
+                         "fruxel OUT --zgan DIR` on the merged dataset)");
+    }
     ProgressBar progress("render", args->quiet);
     FruxelDatasetSummary f;
     if (args->fruxel)  // on the staged dataset, so a failure there leaves the previous OUT as it was
@@ -127,9 +143,11 @@ void AddRenderCommand(CLI::App& app, int& exit_code) {
         f = RunFruxelDataset(fo, progress);
       };
     const GenerationSummary s = generator.Run(o, progress);
+    const std::string written = o.shard ? "shard " + ShardText(*o.shard) + " into " + ShardFolder(o.output, *o.shard).string()
+                                        : args->output;
     std::printf("wrote %s: %d scene(s), %d frame(s) (%d resumed), %zu object model(s), %d annotation(s), "
                 "%zu triangles per scene at most, %.2f s (%.1f frames/s)\n",
-                args->output.c_str(), s.scenes, s.frames, s.frames_resumed, spec.models.size(),
+                written.c_str(), s.scenes, s.frames, s.frames_resumed, spec.models.size(),
                 s.annotations, s.triangles, s.seconds, s.frames / std::max(s.seconds, 1e-9));
     if (args->fruxel)
       std::printf("fruxel: %d scene(s), %d frame(s), %lld rays (%lld unbalanced), %.2f s (%.1f volumes/s)\n", f.scenes,

@@ -18,6 +18,7 @@
 #include "formats/mesh_io.h"
 #include "formats/output_folder.h"
 #include "formats/ply_writer.h"
+#include "formats/shard_record.h"
 #include "formats/sixd_io.h"
 #include "libdata/parallel.h"
 #include "libdata/random.h"
@@ -185,10 +186,12 @@ GenerationSummary DatasetGenerator::Run(const GeneratorOptions& o, ProgressRepor
   // Every scene is planned before anything is written, so a spec that cannot be placed fails
   // without output.
   std::vector<ScenePlan> plans;
-  for (int s = 0; s < spec_.num_scenes; ++s) plans.push_back(PlanScene(s));
+  const std::vector<int> scene_ids = ShardScenes(spec_.num_scenes, o.shard.value_or(Shard{}));
+  for (int s : scene_ids) plans.push_back(PlanScene(s));
   // The dataset is built in a staging folder beside OUT that survives a kill (--resume
   // continues it) and replaces OUT only when complete.
-  StagedFolder out(o.output, {o.overwrite, /*resumable=*/true, o.resume});
+  StagedFolder out(o.shard ? PrepareShardFolder(o.output, *o.shard) : o.output,
+                   {o.overwrite, /*resumable=*/true, o.resume});
   const fs::path partial = out.path() / kPartialDir;
   const fs::path fingerprint_file = partial / "run.txt";
   if (out.resumed() && (!fs::exists(fingerprint_file) || ReadFileBytes(fingerprint_file) != RunFingerprint(spec_, o)))
@@ -197,7 +200,7 @@ GenerationSummary DatasetGenerator::Run(const GeneratorOptions& o, ProgressRepor
   WriteFileAtomic(fingerprint_file, RunFingerprint(spec_, o));
   const DatasetPaths paths(out.path(), o.layout);
   GenerationSummary summary;
-  ProgressTask progress(reporter, "render", static_cast<long long>(spec_.num_scenes) * spec_.frames_per_scene);
+  ProgressTask progress(reporter, "render", static_cast<long long>(plans.size()) * spec_.frames_per_scene);
   std::vector<TestTarget> targets;
   for (const ScenePlan& plan : plans) {
     const RayScene scene(library_, plan.instances);
@@ -247,6 +250,10 @@ GenerationSummary DatasetGenerator::Run(const GeneratorOptions& o, ProgressRepor
   }
   WriteDatasetFiles(paths, BopCamera{spec_.camera, spec_.depth_scale}, infos, targets);
   fs::remove_all(partial);
+  if (o.shard)
+    WriteShardRecord(out.path(), {o.shard->index, o.shard->count, RunFingerprint(spec_, o), spec_.source,
+                                  o.layout == DatasetLayout::kSixd ? "sixd" : "bop", RgbExtension(o.rgb_format),
+                                  spec_.num_scenes, scene_ids});
   if (o.before_commit) o.before_commit(out.path());
   out.Commit();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

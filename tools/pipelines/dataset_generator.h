@@ -14,6 +14,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,7 @@
 #include "render/ray_scene.h"
 #include "render/renderer.h"
 #include "tools/pipelines/progress.h"
+#include "tools/pipelines/shards.h"
 
 namespace gtforge {
 
@@ -39,6 +41,9 @@ struct GeneratorOptions {
   bool overwrite = false;  // replace an existing gtforge dataset in `output`
   RgbFormat rgb_format = RgbFormat::kPng;
   int stop_after_frames = -1;      // testing aid: exit(75) after writing this many frames
+  // Render only this shard's scenes into ShardFolder(output, shard) (tools/pipelines/shards.h);
+  // `gtforge merge` joins the shards into `output`.
+  std::optional<Shard> shard;
   // Runs on the complete dataset in its staging folder, before it replaces `output` (the
   // render --fruxel pass): a failure there leaves the previous output untouched.
   std::function<void(const std::filesystem::path& staged_dataset)> before_commit;
