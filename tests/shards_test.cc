@@ -86,8 +86,11 @@ TEST(Shards, MergedShardsAreByteIdenticalToTheUnshardedRun) {
   nlohmann::json spec = SmallSpec();
   spec["scenes"] = 5;
   spec["frames_per_scene"] = 1;
+  spec["placement"]["count"] = 3;  // so that every one of the 5 scenes can be placed
+  spec["placement"]["area"] = {0.4, 0.4};
   const fs::path spec_file = WriteSpec(dir, spec, "spec.json");
-  ASSERT_EQ(RunGtforge(Render(spec_file, dir / "whole")).exit_code, 0);
+  const auto single = RunGtforge(Render(spec_file, dir / "whole"));
+  ASSERT_EQ(single.exit_code, 0) << single.output;
   const auto whole = Snapshot(dir / "whole");
   ASSERT_GT(whole.size(), 20u);
   ASSERT_EQ(ReadTestTargets(dir / "whole" / "test_targets_bop19.json").size() > 5, true)
@@ -129,7 +132,7 @@ TEST(Shards, MergeRefusesMissingUnfinishedForeignAndStrayShards) {
   EXPECT_EQ(RunGtforge(Render(a, out, "--shard 2/3 --stop-after-frames 1")).exit_code, 75);
   r = RunGtforge("merge " + Q(out));
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find("shard 2/3 (did not finish)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("shard 2/3 (did not finish, or still runs)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("--shard 2/3 --resume"), std::string::npos) << r.output;
   r = RunGtforge(Render(a, out, "--shard 2/3"));
   EXPECT_EQ(r.exit_code, 1) << "an interrupted shard needs --resume or --overwrite: " << r.output;

@@ -108,7 +108,7 @@ void CheckComplete(const fs::path& output, const std::vector<FoundShard>& found)
       continue;
     }
     const bool partial = IsPartialOf(output / kShardsDir, {i, first.count});
-    missing += (missing.empty() ? "" : ", ") + ShardText({i, first.count}) + (partial ? " (did not finish)" : " (missing)");
+    missing += (missing.empty() ? "" : ", ") + ShardText({i, first.count}) + (partial ? " (did not finish, or still runs)" : " (missing)");
     if (fix.empty()) fix = RerunCommand(first, output, i, partial);
   }
   if (!missing.empty())
