@@ -150,6 +150,8 @@ void TrackOptions::Check() const {
   if (refinement_window < 1) throw std::invalid_argument("--refine-window must be >= 1 px");
   if (min_markers < 1) throw std::invalid_argument("--min-markers must be >= 1");
   if (!(max_rms_px > 0)) throw std::invalid_argument("--max-rms must be > 0 px");
+  if (!(ambiguity_ratio >= 0)) throw std::invalid_argument("--flip-ratio must be >= 0");
+  if (detect_max_side < 0) throw std::invalid_argument("--detect-max-side must be >= 0 px");
 }
 
 struct BoardTracker::Impl {
@@ -158,16 +160,24 @@ struct BoardTracker::Impl {
   TrackOptions options;
   cv::Ptr<cv::aruco::GridBoard> board;
   cv::Ptr<cv::aruco::DetectorParameters> params;
-  cv::Mat k, dist;
+  cv::Mat k, dist;  // empty without a camera
+  bool has_camera = false;
 };
 
 BoardTracker::BoardTracker(const ArucoBoardSpec& board, const CaptureCamera& camera, const TrackOptions& options)
+    : BoardTracker(board, options) {
+  camera.pinhole.Check();
+  impl_->camera = camera;
+  impl_->k = CameraMatrix(camera);
+  impl_->dist = DistortionVector(camera);
+  impl_->has_camera = true;
+}
+
+BoardTracker::BoardTracker(const ArucoBoardSpec& board, const TrackOptions& options)
     : impl_(std::make_unique<Impl>()) {
   CheckBoard(board);
   options.Check();
-  camera.pinhole.Check();
   impl_->spec = board;
-  impl_->camera = camera;
   impl_->options = options;
   impl_->board = MakeGridBoard(board);
   impl_->params = cv::aruco::DetectorParameters::create();
@@ -178,8 +188,6 @@ BoardTracker::BoardTracker(const ArucoBoardSpec& board, const CaptureCamera& cam
     case CornerRefinement::kApriltag: impl_->params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_APRILTAG; break;
   }
   impl_->params->cornerRefinementWinSize = options.refinement_window;
-  impl_->k = CameraMatrix(camera);
-  impl_->dist = DistortionVector(camera);
 }
 
 BoardTracker::~BoardTracker() = default;
@@ -191,30 +199,85 @@ int BoardTracker::DetectOnly(const Image8& image) const {
   return static_cast<int>(ids.size());
 }
 
-BoardDetection BoardTracker::Track(const Image8& image) const {
+namespace {
+
+double RotationDegBetween(const cv::Mat& rvec_a, const cv::Mat& rvec_b) {
+  const Rigid3 a = PoseFromRvecTvec(rvec_a, cv::Mat::zeros(3, 1, CV_64F));
+  const Rigid3 b = PoseFromRvecTvec(rvec_b, cv::Mat::zeros(3, 1, CV_64F));
+  return std::abs(Eigen::AngleAxisd(a.rotation.transpose() * b.rotation).angle()) * 180 / M_PI;
+}
+
+double ReprojectionRms(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& pixels,
+                       const cv::Mat& rvec, const cv::Mat& tvec, const cv::Mat& k, const cv::Mat& dist) {
+  std::vector<cv::Point2d> projected;
+  cv::projectPoints(object, rvec, tvec, k, dist, projected);
+  double sum = 0;
+  for (size_t i = 0; i < pixels.size(); ++i) {
+    const cv::Point2d d = projected[i] - pixels[i];
+    sum += d.dot(d);
+  }
+  return std::sqrt(sum / pixels.size());
+}
+
+}  // namespace
+
+std::vector<MarkerDetection> BoardTracker::Detect(const Image8& image, double* detect_scale) const {
   const Impl& s = *impl_;
   const cv::Mat gray = Gray(image);
   std::vector<std::vector<cv::Point2f>> corners, rejected;
   std::vector<int> ids;
-  cv::aruco::detectMarkers(gray, s.board->dictionary, corners, ids, s.params, rejected);
+  const int side = std::max(gray.cols, gray.rows);
+  double scale = 1;
+  if (s.options.detect_max_side > 0 && side > s.options.detect_max_side) {
+    // Search on a downscaled copy, then bring every corner (and rejected candidate) back to full
+    // resolution: pixel centres map as (x + 0.5) / scale - 0.5.
+    scale = static_cast<double>(s.options.detect_max_side) / side;
+    cv::Mat small;
+    cv::resize(gray, small, cv::Size(), scale, scale, cv::INTER_AREA);
+    cv::aruco::detectMarkers(small, s.board->dictionary, corners, ids, s.params, rejected);
+    for (auto* list : {&corners, &rejected})
+      for (std::vector<cv::Point2f>& quad : *list)
+        for (cv::Point2f& p : quad) p = (p + cv::Point2f(0.5f, 0.5f)) / static_cast<float>(scale) - cv::Point2f(0.5f, 0.5f);
+    if (s.options.refinement != CornerRefinement::kNone && !ids.empty()) {
+      // The small image's corners are good to a fraction of its pixel: a window of the
+      // refinement window in small pixels covers that at full resolution.
+      const int win = static_cast<int>(std::ceil(s.options.refinement_window / scale));
+      std::vector<cv::Point2f> flat;
+      for (const auto& quad : corners) flat.insert(flat.end(), quad.begin(), quad.end());
+      cv::cornerSubPix(gray, flat, cv::Size(win, win), cv::Size(-1, -1),
+                       cv::TermCriteria(cv::TermCriteria::MAX_ITER | cv::TermCriteria::EPS, 30, 0.01));
+      for (size_t m = 0; m < corners.size(); ++m)
+        for (int c = 0; c < 4; ++c) corners[m][c] = flat[m * 4 + c];
+    }
+  } else {
+    cv::aruco::detectMarkers(gray, s.board->dictionary, corners, ids, s.params, rejected);
+  }
   if (s.options.refine_detected && !ids.empty()) {
     cv::aruco::refineDetectedMarkers(gray, s.board, corners, ids, rejected, s.k, s.dist, 10.f, 3.f, true,
                                      cv::noArray(), s.params);
   }
-  BoardDetection out;
-  std::vector<cv::Point3d> object;
-  std::vector<cv::Point2d> pixels;
+  if (detect_scale) *detect_scale = scale;
+  std::vector<MarkerDetection> out;
   for (size_t m = 0; m < ids.size(); ++m) {
-    const int index = s.spec.IndexOfId(ids[m]);
-    if (index < 0) continue;
+    if (s.spec.IndexOfId(ids[m]) < 0) continue;
     MarkerDetection det;
     det.id = ids[m];
-    for (int c = 0; c < 4; ++c) {
-      det.corners[c] = {corners[m][c].x, corners[m][c].y};
-      pixels.emplace_back(corners[m][c].x, corners[m][c].y);
-    }
-    for (const cv::Point3d& p : BoardCorners(s.spec, index)) object.push_back(p);
-    out.markers.push_back(det);
+    for (int c = 0; c < 4; ++c) det.corners[c] = {corners[m][c].x, corners[m][c].y};
+    out.push_back(det);
+  }
+  return out;
+}
+
+BoardDetection BoardTracker::Track(const Image8& image) const {
+  const Impl& s = *impl_;
+  if (!s.has_camera) throw std::logic_error("BoardTracker::Track needs a camera");
+  BoardDetection out;
+  out.markers = Detect(image, &out.detect_scale);
+  std::vector<cv::Point3d> object;
+  std::vector<cv::Point2d> pixels;
+  for (const MarkerDetection& det : out.markers) {
+    for (const Eigen::Vector2d& c : det.corners) pixels.emplace_back(c.x(), c.y());
+    for (const cv::Point3d& p : BoardCorners(s.spec, s.spec.IndexOfId(det.id))) object.push_back(p);
   }
   FrameTrack& t = out.track;
   t.markers = static_cast<int>(out.markers.size());
@@ -223,20 +286,23 @@ BoardDetection BoardTracker::Track(const Image8& image) const {
     t.reason = "no marker of the board found";
     return out;
   }
-  // IPPE gives the better of the two planar solutions; LM then refines on every corner.
-  cv::Mat rvec, tvec;
-  cv::solvePnP(object, pixels, s.k, s.dist, rvec, tvec, false, cv::SOLVEPNP_IPPE);
-  cv::solvePnPRefineLM(object, pixels, s.k, s.dist, rvec, tvec);
-  std::vector<cv::Point2d> projected;
-  cv::projectPoints(object, rvec, tvec, s.k, s.dist, projected);
-  double sum = 0;
-  for (size_t i = 0; i < pixels.size(); ++i) {
-    const cv::Point2d d = projected[i] - pixels[i];
-    sum += d.dot(d);
+  // IPPE gives both planar solutions; each is refined by Levenberg-Marquardt on every corner and
+  // the better one is the pose. The other one measures how likely a flip is.
+  std::vector<cv::Mat> rvecs, tvecs;
+  cv::solvePnPGeneric(object, pixels, s.k, s.dist, rvecs, tvecs, false, cv::SOLVEPNP_IPPE);
+  std::vector<double> rms(rvecs.size());
+  for (size_t i = 0; i < rvecs.size(); ++i) {
+    cv::solvePnPRefineLM(object, pixels, s.k, s.dist, rvecs[i], tvecs[i]);
+    rms[i] = ReprojectionRms(object, pixels, rvecs[i], tvecs[i], s.k, s.dist);
   }
-  t.rms_px = std::sqrt(sum / pixels.size());
-  t.cam_from_board = PoseFromRvecTvec(rvec, tvec);
-  char reason[160];
+  const size_t best = rvecs.size() > 1 && rms[1] < rms[0] ? 1 : 0;
+  t.rms_px = rms[best];
+  t.cam_from_board = PoseFromRvecTvec(rvecs[best], tvecs[best]);
+  if (rvecs.size() > 1) {
+    out.flip_rms_px = rms[1 - best];
+    out.flip_deg = RotationDegBetween(rvecs[0], rvecs[1]);
+  }
+  char reason[200];
   if (t.markers < s.options.min_markers) {
     t.verdict = TrackVerdict::kTooFewMarkers;
     std::snprintf(reason, sizeof(reason), "%d board markers found, at least %d needed", t.markers,
@@ -249,6 +315,29 @@ BoardDetection BoardTracker::Track(const Image8& image) const {
     t.reason = reason;
   } else {
     t.verdict = TrackVerdict::kAccepted;
+    if (s.options.ambiguity_ratio > 1 && rvecs.size() > 1 && out.flip_deg > s.options.ambiguity_min_deg &&
+        out.flip_rms_px <= s.options.ambiguity_ratio * t.rms_px) {
+      // Small: the detected corners' bounding box diagonal against the image diagonal. Frontal:
+      // the board normal (its z axis) against the ray to the detected corners' centroid.
+      double min_x = 1e300, min_y = 1e300, max_x = -1e300, max_y = -1e300;
+      Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+      for (size_t i = 0; i < pixels.size(); ++i) {
+        min_x = std::min(min_x, pixels[i].x), max_x = std::max(max_x, pixels[i].x);
+        min_y = std::min(min_y, pixels[i].y), max_y = std::max(max_y, pixels[i].y);
+        centroid += *t.cam_from_board * Eigen::Vector3d(object[i].x, object[i].y, object[i].z);
+      }
+      const double extent = std::hypot(max_x - min_x, max_y - min_y) / std::hypot(image.width, image.height);
+      const Eigen::Vector3d normal = t.cam_from_board->rotation.col(2);
+      const double view_deg = std::acos(std::min(1.0, std::abs(normal.dot(centroid.normalized())))) * 180 / M_PI;
+      if (extent < s.options.ambiguity_small_fraction || view_deg < s.options.ambiguity_frontal_deg) {
+        t.verdict = TrackVerdict::kAmbiguousPose;
+        std::snprintf(reason, sizeof(reason),
+                      "the flipped planar pose (%.1f deg away) fits almost as well: RMS %.3f vs %.3f px (ratio "
+                      "limit %.2f); board spans %.0f %% of the image diagonal, seen %.0f deg off its normal",
+                      out.flip_deg, out.flip_rms_px, t.rms_px, s.options.ambiguity_ratio, extent * 100, view_deg);
+        t.reason = reason;
+      }
+    }
   }
   return out;
 }

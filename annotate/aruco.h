@@ -44,6 +44,19 @@ struct TrackOptions {
   bool refine_detected = true;  // cv::aruco::refineDetectedMarkers: recover missed board markers
   int min_markers = 4;          // fewer board markers: rejected
   double max_rms_px = 1.5;      // higher corner reprojection RMS: rejected
+  // Planar flips (verdict ambiguous_pose): the two IPPE solutions, each refined by
+  // Levenberg-Marquardt, are compared. A frame is ambiguous when the worse one's RMS is at most
+  // ambiguity_ratio times the better one's, the two differ by more than ambiguity_min_deg of
+  // rotation, and the board is small (its detected corners span less than
+  // ambiguity_small_fraction of the image diagonal) or frontal (its normal within
+  // ambiguity_frontal_deg of the ray to its centre). ambiguity_ratio <= 1 turns the check off.
+  double ambiguity_ratio = 1.5;
+  double ambiguity_min_deg = 1;
+  double ambiguity_small_fraction = 0.25;
+  double ambiguity_frontal_deg = 20;
+  // Images whose larger side exceeds this are searched for markers on a copy downscaled to it
+  // (INTER_AREA) and the corners refined at full resolution (cornerSubPix); 0 = always full size.
+  int detect_max_side = 2000;
   void Check() const;           // throws std::invalid_argument naming the option
 };
 
@@ -55,14 +68,23 @@ struct MarkerDetection {
 struct BoardDetection {
   std::vector<MarkerDetection> markers;  // board markers only (ids of other boards are dropped)
   FrameTrack track;                       // pose, quality and the per-frame verdict
+  double flip_rms_px = 0;                 // RMS of the other planar solution (0: none)
+  double flip_deg = 0;                    // its rotation away from the chosen pose
+  double detect_scale = 1;                // < 1: markers were found on a downscaled copy
 };
 
 // Detects one board in frames of one camera. Thread-safe: Track may run on many threads at once.
 class BoardTracker {
  public:
   BoardTracker(const ArucoBoardSpec& board, const CaptureCamera& camera, const TrackOptions& options);
+  // Without intrinsics (camera calibration): Detect only, refineDetectedMarkers by homography.
+  BoardTracker(const ArucoBoardSpec& board, const TrackOptions& options);
   ~BoardTracker();
   BoardDetection Track(const Image8& image) const;
+  // The board's markers in the image (ids of other boards dropped): detection (on a downscaled
+  // copy for large images, TrackOptions::detect_max_side), corner refinement, recovery of missed
+  // markers. `detect_scale` gets the scale of the searched copy (1 = full size).
+  std::vector<MarkerDetection> Detect(const Image8& image, double* detect_scale = nullptr) const;
   // Marker detection alone (cv::aruco::detectMarkers with the same parameters): the bench's floor.
   int DetectOnly(const Image8& image) const;
 

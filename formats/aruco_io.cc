@@ -59,7 +59,7 @@ json CameraJson(const CaptureCamera& c) {
 CaptureCamera CameraFromJson(const JsonRef& j, double* depth_scale) {
   CaptureCamera c;
   if (j.Find("K")) {
-    j.ExpectKeys({"K", "width", "height", "dist"});
+    j.ExpectKeys({"K", "width", "height", "dist", "calibration"});  // calibration: informational
     const Eigen::Matrix3d k = ReadMat3(j["K"]);
     c.pinhole = PinholeCamera::FromK(k, j["width"].Int(), j["height"].Int());
     if (k(0, 1) != 0 || k(1, 0) != 0 || k(2, 0) != 0 || k(2, 1) != 0 || k(2, 2) != 1)
@@ -120,6 +120,17 @@ CaptureCamera ReadCaptureCamera(const fs::path& path, double* depth_scale) {
   return CameraFromJson(JsonRef(doc, path.string()), depth_scale);
 }
 
+void WriteCalibratedCamera(const fs::path& path, const CaptureCamera& camera, const CameraCalibrationReport& report) {
+  json j = CameraJson(camera);
+  json images = json::array();
+  for (const CalibrationImage& img : report.images)
+    images.push_back({{"image", img.image}, {"markers", img.markers}, {"rms_px", img.rms_px}, {"used", img.used},
+                      {"reason", img.reason}});
+  j["calibration"] = {{"rms_px", report.rms_px}, {"board", report.board}, {"source", report.source},
+                      {"images", std::move(images)}};
+  WriteFileAtomic(path, j.dump(1) + "\n");
+}
+
 void WriteTrackResult(const fs::path& path, const TrackResult& r) {
   json frames = json::array();
   for (size_t i = 0; i < r.frames.size(); ++i) {
@@ -142,6 +153,7 @@ void WriteTrackResult(const fs::path& path, const TrackResult& r) {
   doc["camera"] = CameraJson(r.camera);
   doc["source"] = {{"kind", r.source.kind}, {"path", r.source.path.string()}};
   doc["options"] = r.options;
+  if (!r.order.empty()) doc["order"] = {{"kind", r.order}, {"why", r.order_why}, {"motion_judged", r.motion_judged}};
   doc["frames"] = std::move(frames);
   WriteFileAtomic(path, doc.dump(1) + "\n");
 }
@@ -149,7 +161,7 @@ void WriteTrackResult(const fs::path& path, const TrackResult& r) {
 TrackResult ReadTrackResult(const fs::path& path) {
   const json doc = ParseJsonFile(path);
   const JsonRef root(doc, path.string());
-  root.ExpectKeys({"board", "camera", "source", "options", "frames"});
+  root.ExpectKeys({"board", "camera", "source", "options", "order", "frames"});
   TrackResult r;
   r.board = BoardFromJson(root["board"]);
   r.camera = CameraFromJson(root["camera"], nullptr);
@@ -158,6 +170,14 @@ TrackResult ReadTrackResult(const fs::path& path) {
     root["source"]["kind"].Fail("expected \"folder\" or \"video\", got \"" + r.source.kind + "\"");
   r.source.path = root["source"]["path"].String();
   if (auto o = root.Find("options")) r.options = o->String();
+  if (auto o = root.Find("order")) {
+    o->ExpectKeys({"kind", "why", "motion_judged"});
+    r.order = (*o)["kind"].String();
+    if (r.order != "sequence" && r.order != "unordered")
+      (*o)["kind"].Fail("expected \"sequence\" or \"unordered\", got \"" + r.order + "\"");
+    if (auto w = o->Find("why")) r.order_why = w->String();
+    if (auto j = o->Find("motion_judged")) r.motion_judged = j->Int();
+  }
   const JsonRef frames = root["frames"];
   for (size_t i = 0; i < frames.ArraySize(); ++i) {
     const JsonRef f = frames[i];

@@ -4,7 +4,10 @@
 //                  "marker_separation_mm", "first_id"[, "print": {...written by `aruco board`}]}
 //   camera        BOP camera.json ({fx, fy, cx, cy, width, height[, depth_scale]}) or
 //                 {"K": [9 row-major], "width", "height"[, "dist": [k1, k2, p1, p2[, k3...]]]}
+//   calibrated camera  the K form above plus an informational "calibration": {"rms_px", "board",
+//                  "source", "images": [{"image", "markers", "rms_px", "used", "reason"}]}
 //   track result  {"board", "camera", "source": {"kind": "folder"|"video", "path"}, "options",
+//                  ["order": {"kind": "sequence"|"unordered", "why", "motion_judged"},]
 //                  "frames": [{"index", "image", "verdict", "reason", "markers", "rms_px",
 //                              "cam_R_b2c": [9], "cam_t_b2c": [3 mm]}]}
 //   objects       {"objects": [{"obj_id", "model", "scale", then either "board_R_m2b" + "board_t_m2b"
@@ -38,6 +41,16 @@ ArucoBoardSpec ReadBoardSpec(const std::filesystem::path& path);
 // Either camera form above; the file's depth_scale (BOP form) is returned when present.
 CaptureCamera ReadCaptureCamera(const std::filesystem::path& path, double* depth_scale = nullptr);
 
+// What `aruco calibrate` writes: the camera in the K form (ReadCaptureCamera reads it back; the
+// calibration block is ignored there) and how it was found.
+struct CameraCalibrationReport {
+  double rms_px = 0;
+  std::string board, source;             // the board spec and photos it came from
+  std::vector<CalibrationImage> images;
+};
+void WriteCalibratedCamera(const std::filesystem::path& path, const CaptureCamera& camera,
+                           const CameraCalibrationReport& report);
+
 struct TrackSource {
   std::string kind = "folder";  // "folder" (image files, sorted by name) or "video"
   std::filesystem::path path;
@@ -48,6 +61,9 @@ struct TrackResult {
   CaptureCamera camera;
   TrackSource source;
   std::string options;               // the track options as given, for the record
+  std::string order;                 // "sequence" or "unordered" (empty: not recorded)
+  std::string order_why;             // how it was decided
+  int motion_judged = 0;             // frames the sequence motion check could judge
   std::vector<FrameTrack> frames;    // frames[i] is frame i of the source
 };
 

@@ -28,6 +28,28 @@ std::string Hex(unsigned v) {
 
 bool IsSof(unsigned m) { return m >= 0xC0 && m <= 0xCF && m != 0xC4 && m != 0xC8 && m != 0xCC; }
 
+// The Orientation tag (0x0112) of IFD0 in an APP1 "Exif\0\0" payload (a TIFF header, II or MM byte
+// order); 1 when absent or malformed.
+int ExifOrientation(const unsigned char* p, size_t n) {
+  if (n < 14 || std::memcmp(p, "Exif\0\0", 6) != 0) return 1;
+  p += 6, n -= 6;
+  const bool little = p[0] == 'I' && p[1] == 'I';
+  if (!little && !(p[0] == 'M' && p[1] == 'M')) return 1;
+  auto u16 = [&](size_t at) -> unsigned { return little ? p[at] | (p[at + 1] << 8) : (p[at] << 8) | p[at + 1]; };
+  auto u32 = [&](size_t at) -> size_t { return little ? u16(at) | (static_cast<size_t>(u16(at + 2)) << 16)
+                                                      : (static_cast<size_t>(u16(at)) << 16) | u16(at + 2); };
+  const size_t ifd = u32(4);
+  if (ifd + 2 > n) return 1;
+  const unsigned entries = u16(ifd);
+  for (unsigned e = 0; e < entries && ifd + 2 + 12 * (e + 1) <= n; ++e) {
+    const size_t at = ifd + 2 + 12 * e;
+    if (u16(at) != 0x0112) continue;
+    const unsigned v = u16(at + 8);  // SHORT, count 1: the value sits in the first two bytes
+    return v >= 1 && v <= 8 ? static_cast<int>(v) : 1;
+  }
+  return 1;
+}
+
 }  // namespace
 
 bool LooksLikeJpeg(std::string_view b) {
@@ -69,9 +91,10 @@ std::string JpegStructureProblem(std::string_view bytes, JpegInfo* info) {
       if (width == 0 || height == 0 || comps == 0)
         return name + ": frame header says " + std::to_string(width) + "x" + std::to_string(height) + " with " +
                std::to_string(comps) + " components (expected all > 0)";
-      if (info) *info = JpegInfo{width, height, comps};
+      if (info) info->width = width, info->height = height, info->components = comps;
       frame = true;
     }
+    if (m == 0xE1 && info && info->orientation == 1) info->orientation = ExifOrientation(b + i + 2, len - 2);
     i += len;
     if (m != 0xDA) continue;
     // SOS: entropy-coded data up to the next marker that is not a stuffed FF 00 or an RSTn.

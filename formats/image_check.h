@@ -16,6 +16,7 @@ namespace gtforge {
 
 struct JpegInfo {
   int width = 0, height = 0, components = 0;  // from the frame header (SOFn)
+  int orientation = 1;  // EXIF Orientation (1 = as stored, 6 = display rotated 90 deg clockwise, ...)
 };
 
 // Empty when `bytes` is a structurally complete JPEG (SOI, segments, SOFn, SOS, EOI), else what is

@@ -9,6 +9,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "formats/atomic_file.h"
 #include "formats/image_check.h"
 #include "formats/image_io.h"
 
@@ -79,6 +80,31 @@ std::string ImageSequence::Name(int i) const {
 }
 
 fs::path ImageSequence::Path(int i) const { return is_video() ? fs::path() : impl_->files.at(i); }
+
+ImageSequence::StoredInfo ImageSequence::Info(int i) const {
+  StoredInfo info;
+  if (!is_video()) {
+    const std::string bytes = ReadFileBytes(impl_->files.at(i));
+    if (LooksLikeJpeg(bytes)) {
+      JpegInfo jpeg;
+      const std::string problem = JpegStructureProblem(bytes, &jpeg);
+      if (!problem.empty()) throw std::runtime_error(impl_->files[i].string() + ": corrupt JPEG: " + problem);
+      return {jpeg.width, jpeg.height, jpeg.orientation};
+    }
+    if (LooksLikePng(bytes) && bytes.size() >= 24) {  // IHDR: width and height, big-endian, at 16
+      auto be32 = [&](size_t at) {
+        int v = 0;
+        for (size_t k = 0; k < 4; ++k) v = (v << 8) | static_cast<unsigned char>(bytes[at + k]);
+        return v;
+      };
+      return {be32(16), be32(20), 1};
+    }
+  }
+  const Image8 frame = Read(i);
+  info.width = frame.width;
+  info.height = frame.height;
+  return info;
+}
 
 Image8 ImageSequence::Read(int i) const {
   if (i < 0 || i >= size()) throw std::out_of_range(impl_->source.string() + ": no frame " + std::to_string(i));

@@ -29,6 +29,15 @@ class ImageSequence {
   // read from one thread, fastest in increasing order (going back reopens the file).
   Image8 Read(int i) const;
 
+  // Size of frame i as stored, and the EXIF orientation of a JPEG (1 = none). PNG and JPEG sizes
+  // come from their headers without decoding; other files and video frames are decoded.
+  // gtforge reads pixels as stored and never applies the EXIF orientation (it is a display hint;
+  // the stored pixels are the sensor's, for which one K holds whichever way the phone was held).
+  struct StoredInfo {
+    int width = 0, height = 0, exif_orientation = 1;
+  };
+  StoredInfo Info(int i) const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -1,5 +1,6 @@
 // Per-frame results of tracking a camera against an ArUco board (annotate/aruco.h makes them),
-// and the sequence-level check that rejects pose jumps and planar flips.
+// whether the frames are a sequence or an unordered photo set, and the sequence-level check that
+// rejects pose jumps and planar flips.
 #pragma once
 
 #include <optional>
@@ -24,8 +25,9 @@ enum class TrackVerdict {
   kTooFewMarkers, // fewer than TrackOptions::min_markers
   kHighRms,       // reprojection RMS above TrackOptions::max_rms_px
   kPoseJump,      // disagrees with the motion of its accepted neighbours (jump or planar flip)
+  kAmbiguousPose, // the two planar (IPPE) solutions fit about equally well: a flip is likely
 };
-// "accepted", "no_markers", "too_few_markers", "high_rms", "pose_jump".
+// "accepted", "no_markers", "too_few_markers", "high_rms", "pose_jump", "ambiguous_pose".
 const char* TrackVerdictName(TrackVerdict v);
 TrackVerdict TrackVerdictFromName(const std::string& name);  // throws std::invalid_argument
 
@@ -39,14 +41,52 @@ struct FrameTrack {
   bool accepted() const { return verdict == TrackVerdict::kAccepted; }
 };
 
-// A frame is a jump when it deviates from its neighbours' motion by more than the limit plus half
-// the motion between those two neighbours (so uneven steps are judged by their own size). Where
-// the two neighbours are further apart than max_reference_step_deg (a sparse photo set rather than
-// a video), motion predicts nothing and the frame is not checked.
+// One photo of a camera calibration from the board (`gtforge aruco calibrate`).
+struct CalibrationImage {
+  std::string image;     // file name
+  int markers = 0;       // board markers detected
+  double rms_px = 0;     // corner reprojection RMS under the final calibration (0: not posed)
+  bool used = false;     // part of the final calibration
+  std::string reason;    // why not
+};
+
+// Is the capture a sequence (motion between consecutive frames is small, so a frame can be judged
+// by its temporal neighbours) or an unordered photo set (each shot from wherever the photographer
+// stood: distance to other frames means nothing)?
+enum class FrameOrder { kAuto, kSequence, kUnordered };
+const char* FrameOrderName(FrameOrder order);         // "auto", "sequence", "unordered"
+FrameOrder FrameOrderFromName(const std::string& name);  // throws std::invalid_argument
+
+// The auto rule for images: consecutive accepted frames (adjacent in file order, each with a pose)
+// form a close pair when the camera turns by at most max_step_deg and its centre moves by at most
+// max_step_m. The set is a sequence when at least min_close_fraction of the pairs are close and
+// there are at least 2 pairs; otherwise unordered. A video is always a sequence.
+struct FrameOrderOptions {
+  double max_step_deg = 20;
+  double max_step_m = 0.2;
+  double min_close_fraction = 0.75;
+};
+struct FrameOrderDecision {
+  FrameOrder order = FrameOrder::kSequence;
+  bool automatic = true;  // decided by the rule (false: given by --order)
+  int pairs = 0, close_pairs = 0;
+  std::string why;        // one line for the summary
+};
+FrameOrderDecision DecideFrameOrder(const std::vector<FrameTrack>& frames, bool is_video, FrameOrder requested,
+                                    const FrameOrderOptions& options = {});
+
+// The sequence check. A frame is judged against pairs of its temporal neighbours: accepted frames
+// at most max_neighbour_gap frames away, up to two on either side. A pair counts only when its two
+// frames agree with each other (they differ by at most max_reference_step_deg and
+// max_reference_step_m); a frame with no such pair is not judged. A judged frame is a jump when it
+// deviates from the motion of every agreeing pair by more than the limit plus half the pair's own
+// motion (so uneven steps are judged by their own size).
 struct PoseJumpOptions {
   double max_rotation_deg = 10;    // <= 0 disables the rotation check
   double max_translation_m = 0.1;  // camera centre; <= 0 disables the translation check
-  double max_reference_step_deg = 30;
+  double max_reference_step_deg = 15;
+  double max_reference_step_m = 0.15;
+  int max_neighbour_gap = 3;       // frames of the source, not accepted frames
 };
 
 // How far `pose` lies from the constant-velocity prediction between (or beyond) two other
@@ -58,11 +98,13 @@ PoseDeviation PoseDifference(const Rigid3& cam_from_board_a, const Rigid3& cam_f
 PoseDeviation DeviationFromMotion(const Rigid3& cam_from_board, int index, const Rigid3& a, int index_a,
                                   const Rigid3& b, int index_b);
 
-// Rejects accepted frames whose pose disagrees with the motion of every pair of reference frames
-// among their nearest accepted neighbours (up to two on either side; interpolated between them or
-// extrapolated beyond). The worst offender is rejected first and the rest re-checked, so flipped
-// frames do not condemn their neighbours. Needs at least 3 accepted frames. Returns the number
-// of frames rejected.
-int RejectPoseJumps(std::vector<FrameTrack>& frames, const PoseJumpOptions& options);
+// Rejects accepted frames of a sequence that disagree with their temporal neighbours (above). The
+// worst offender is rejected first and the rest re-checked, so flipped frames do not condemn their
+// neighbours. `judged` counts the frames (accepted in the end or rejected here) that had an
+// agreeing neighbour pair in the last pass.
+struct PoseJumpStats {
+  int judged = 0, rejected = 0;
+};
+PoseJumpStats RejectPoseJumps(std::vector<FrameTrack>& frames, const PoseJumpOptions& options);
 
 }  // namespace gtforge

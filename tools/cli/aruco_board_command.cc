@@ -15,12 +15,13 @@ namespace gtforge {
 namespace fs = std::filesystem;
 
 void AddArucoCommand(CLI::App& app, int& exit_code) {
-  auto* aruco = app.add_subcommand("aruco", "ArUco-board capture labelling: print a board, track a camera, label poses.");
+  auto* aruco = app.add_subcommand("aruco", "ArUco-board capture labelling: print a board, calibrate and track a camera, label poses.");
   aruco->require_subcommand(1);
   AddArucoBoardCommand(*aruco, exit_code);
   AddArucoTrackCommand(*aruco, exit_code);
   AddArucoLabelCommand(*aruco, exit_code);
   AddArucoSimulateCommand(*aruco, exit_code);
+  AddArucoCalibrateCommand(*aruco, exit_code);
 }
 
 void AddArucoBoardCommand(CLI::App& aruco, int& exit_code) {

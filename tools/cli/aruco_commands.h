@@ -10,5 +10,6 @@ void AddArucoBoardCommand(CLI::App& aruco, int& exit_code);
 void AddArucoTrackCommand(CLI::App& aruco, int& exit_code);
 void AddArucoLabelCommand(CLI::App& aruco, int& exit_code);
 void AddArucoSimulateCommand(CLI::App& aruco, int& exit_code);
+void AddArucoCalibrateCommand(CLI::App& aruco, int& exit_code);
 
 }  // namespace gtforge

@@ -18,7 +18,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void PrintTrackSummary(const std::vector<FrameTrack>& frames) {
+void PrintTrackSummary(const TrackResult& result) {
+  const std::vector<FrameTrack>& frames = result.frames;
   std::map<std::string, int> rejected;
   std::vector<double> rms;
   std::vector<int> markers;
@@ -34,6 +35,11 @@ void PrintTrackSummary(const std::vector<FrameTrack>& frames) {
   std::string sep = " (";
   for (const auto& [name, n] : rejected) std::printf("%s%s %d", std::exchange(sep, ", ").c_str(), name.c_str(), n);
   std::printf("%s\n", rejected.empty() ? "" : ")");
+  if (result.order == "sequence")
+    std::printf("order: %s; motion check judged %d frames (the others had no agreeing temporal neighbours)\n",
+                result.order_why.c_str(), result.motion_judged);
+  else
+    std::printf("order: %s; no motion check (each frame stands alone)\n", result.order_why.c_str());
   if (!rms.empty()) {
     std::sort(rms.begin(), rms.end());
     std::sort(markers.begin(), markers.end());
@@ -61,9 +67,17 @@ void AddArucoTrackCommand(CLI::App& aruco, int& exit_code) {
       "Per frame: markers detected (cv::aruco, corner refinement --refine), missed board markers recovered\n"
       "(refineDetectedMarkers), pose from all board corners (solvePnP IPPE + Levenberg-Marquardt), RMS of the\n"
       "corner reprojection. Verdicts: accepted, or rejected as no_markers, too_few_markers (< --min-markers),\n"
-      "high_rms (> --max-rms), pose_jump (off the motion of the neighbouring accepted frames by more than\n"
-      "--max-jump-deg or --max-jump-mm, plus half their own motion: jumps and planar pose flips; frames whose\n"
-      "neighbours are more than 30 degrees apart, as in sparse photo sets, are not checked).\n"
+      "high_rms (> --max-rms), ambiguous_pose (the two planar IPPE solutions fit about equally: the worse RMS\n"
+      "within --flip-ratio of the better, more than 1 deg apart, and the board small (< 25 % of the image\n"
+      "diagonal) or frontal (normal within 20 deg of the view ray): a flip is likely), pose_jump (sequences only).\n"
+      "Order (--order auto): a video is a sequence; images are a sequence when at least 75 % of consecutive\n"
+      "accepted pairs are within 20 deg / 200 mm of each other, else an unordered photo set. In an unordered\n"
+      "set no frame is judged by its distance to others. In a sequence a frame is pose_jump only when two of its\n"
+      "temporal neighbours (accepted, <= 3 frames away, up to two per side) agree with each other (<= 15 deg /\n"
+      "150 mm) and it is off their motion by more than --max-jump-deg or --max-jump-mm plus half their motion.\n"
+      "Images are read as stored: a JPEG's EXIF orientation is not applied (K is the sensor's); all images of\n"
+      "a folder must have one size. Images larger than --detect-max-side are searched downscaled and their\n"
+      "corners refined at full resolution.\n"
       "Output JSON (lengths in mm): board, camera, source, options and per frame index, image, verdict, reason,\n"
       "markers, rms_px, cam_R_b2c (9, row-major), cam_t_b2c (3) = cam_from_board. `aruco label` reads it.\n"
       "--overlays DIR writes one PNG per frame (named like the image; 000012.png for video frame 12): markers\n"
@@ -92,6 +106,14 @@ void AddArucoTrackCommand(CLI::App& aruco, int& exit_code) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--max-jump-mm", a->max_jump_mm, "pose-jump limit of the camera centre in mm, 0 = off (default 100)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--order", a->order, "auto (default), sequence or unordered (no motion check)")
+      ->check(CLI::IsMember({"auto", "sequence", "unordered"}));
+  cmd->add_option("--flip-ratio", a->track.ambiguity_ratio,
+                  "ambiguous_pose when the flipped solution's RMS is within this ratio, 0 = off (default 1.5)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--detect-max-side", a->track.detect_max_side,
+                  "search larger images downscaled to this side, 0 = full size (default 2000)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--overlays", a->overlays, "folder for one overlay PNG per frame");
   cmd->add_option("-j,--threads", a->threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
   cmd->add_flag("--overwrite", a->overwrite, "replace a track result and overlays gtforge wrote");
@@ -99,7 +121,7 @@ void AddArucoTrackCommand(CLI::App& aruco, int& exit_code) {
   cmd->callback([a, &exit_code] {
     ProgressBar progress("aruco track", a->quiet);
     const TrackResult result = RunArucoTrack(*a, progress);
-    PrintTrackSummary(result.frames);
+    PrintTrackSummary(result);
     exit_code = 0;
   });
 }

@@ -51,6 +51,25 @@ void ForEachFrameBatch(const ImageSequence& sequence, int threads, const std::fu
   }
 }
 
+ImageSetInfo CheckImageSet(const ImageSequence& sequence) {
+  ImageSetInfo set;
+  if (sequence.is_video()) return set;
+  for (int i = 0; i < sequence.size(); ++i) {
+    const ImageSequence::StoredInfo info = sequence.Info(i);
+    if (i == 0) {
+      set.width = info.width, set.height = info.height;
+    } else if (info.width != set.width || info.height != set.height) {
+      throw std::runtime_error(sequence.Path(i).string() + ": image is " + std::to_string(info.width) + "x" +
+                               std::to_string(info.height) + ", but " + sequence.Name(0) + " (the first image) is " +
+                               std::to_string(set.width) + "x" + std::to_string(set.height) +
+                               "; one camera needs one image size (sort photos of other cameras or zoom settings "
+                               "into their own folders)");
+    }
+    if (info.exif_orientation != 1 && set.exif_rotated++ == 0) set.first_rotated = sequence.Name(i);
+  }
+  return set;
+}
+
 TrackResult RunArucoTrack(const ArucoTrackOptions& options, ProgressReporter& reporter) {
   const ArucoTrackOptions* a = &options;
   TrackOptions track_options = a->track;
@@ -62,10 +81,26 @@ TrackResult RunArucoTrack(const ArucoTrackOptions& options, ProgressReporter& re
   StagedFile output(a->output, a->overwrite);  // checked now, published at the end
   const ImageSequence sequence{fs::path(a->source)};
   result.source = {sequence.is_video() ? "video" : "folder", fs::absolute(a->source).lexically_normal()};
+  const FrameOrder order = FrameOrderFromName(a->order);
+  const ImageSetInfo set = CheckImageSet(sequence);
+  const PinholeCamera& cam = result.camera.pinhole;
+  if (!sequence.is_video() && (set.width != cam.width || set.height != cam.height)) {
+    const bool swapped = set.width == cam.height && set.height == cam.width;
+    throw std::runtime_error(sequence.Path(0).string() + ": image is " + std::to_string(set.width) + "x" +
+                             std::to_string(set.height) + ", the camera " + a->camera + " says " +
+                             std::to_string(cam.width) + "x" + std::to_string(cam.height) +
+                             (swapped ? " (the same size turned: gtforge reads pixels as stored, without the EXIF "
+                                        "orientation, and needs K of the stored pixels)"
+                                      : ""));
+  }
+  if (set.exif_rotated > 0)
+    reporter.Note(std::to_string(set.exif_rotated) + " JPEG(s), first " + set.first_rotated +
+                  ", carry an EXIF orientation: tracked as stored (unrotated), for which the camera's K holds");
   std::ostringstream opts;
   opts << "refine=" << a->refine << " refine_window=" << track_options.refinement_window
        << " min_markers=" << a->track.min_markers << " max_rms_px=" << a->track.max_rms_px
-       << " max_jump_deg=" << a->max_jump_deg << " max_jump_mm=" << a->max_jump_mm;
+       << " max_jump_deg=" << a->max_jump_deg << " max_jump_mm=" << a->max_jump_mm << " order=" << a->order
+       << " flip_ratio=" << a->track.ambiguity_ratio << " detect_max_side=" << a->track.detect_max_side;
   result.options = opts.str();
   const BoardTracker tracker(result.board, result.camera, track_options);
   SetOpenCvThreads(1);  // frames run in parallel instead
@@ -94,7 +129,15 @@ TrackResult RunArucoTrack(const ArucoTrackOptions& options, ProgressReporter& re
                              result.board.dictionary + ", ids " + std::to_string(result.board.first_id) + ".." +
                              std::to_string(result.board.first_id + result.board.MarkerCount() - 1) +
                              "); check the dictionary and first_id");
-  RejectPoseJumps(result.frames, {a->max_jump_deg, a->max_jump_mm / 1000});
+  const FrameOrderDecision decision = DecideFrameOrder(result.frames, sequence.is_video(), order);
+  result.order = FrameOrderName(decision.order);
+  result.order_why = decision.why;
+  if (decision.order == FrameOrder::kSequence) {
+    PoseJumpOptions jump;
+    jump.max_rotation_deg = a->max_jump_deg;
+    jump.max_translation_m = a->max_jump_mm / 1000;
+    result.motion_judged = RejectPoseJumps(result.frames, jump).judged;
+  }
   if (overlays) {
     ForEachFrameBatch(sequence, a->threads, [&](int i, const Image8& image) {
       detections[i].track = result.frames[i];
@@ -155,7 +198,9 @@ ArucoLabelSummary RunArucoLabel(const ArucoLabelOptions& options, ProgressReport
     const Rigid3& cam_from_board = *track.frames[i].cam_from_board;
     // Colour: the captured bytes when they can stay as they are, else an undistorted PNG.
     const std::string ext = sequence.is_video() ? "" : LowerExtension(sequence.Path(i));
-    if (!distorted && (ext == ".png" || ext == ".jpg")) {
+    // A JPEG with an EXIF orientation is re-encoded: readers that apply the flag (cv2.imread,
+    // most viewers) would otherwise turn it away from the K and masks of its stored pixels.
+    if (!distorted && (ext == ".png" || ext == ".jpg") && sequence.Info(i).exif_orientation == 1) {
       WriteFileAtomic(paths.RgbPath(scene_dir, i, ext.substr(1)), ReadFileBytes(sequence.Path(i)));
     } else {
       WritePng(paths.RgbPath(scene_dir, i, "png"), UndistortColor(sequence.Read(i), track.camera), 1);

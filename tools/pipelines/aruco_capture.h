@@ -22,10 +22,19 @@ std::string FrameWhere(const ImageSequence& sequence, int i);
 // worker threads, video frames in order on the calling thread (batches of 4 * threads).
 void ForEachFrameBatch(const ImageSequence& sequence, int threads, const std::function<void(int, const Image8&)>& fn);
 
+// Every image of a folder has the same stored size: throws naming the first file that differs
+// from the first one. Returns that size and how many JPEGs carry an EXIF orientation other than 1
+// (gtforge reads stored pixels, formats/image_sequence.h). A video is not scanned (0x0, 0).
+struct ImageSetInfo {
+  int width = 0, height = 0, exif_rotated = 0;
+  std::string first_rotated;  // the first such file, for messages
+};
+ImageSetInfo CheckImageSet(const ImageSequence& sequence);
+
 // aruco track: SOURCE (a folder of images or a video) + intrinsics + board spec -> a track
 // result JSON (per frame cam_from_board, quality, verdict) and optional overlay PNGs.
 struct ArucoTrackOptions {
-    std::string source, camera, board, output, overlays, refine = "subpix";
+    std::string source, camera, board, output, overlays, refine = "subpix", order = "auto";
     TrackOptions track;
     double max_jump_deg = 10, max_jump_mm = 100;
     int threads = DefaultThreadCount();
