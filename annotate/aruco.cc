@@ -1,5 +1,7 @@
 #include "annotate/aruco.h"
 
+#include "annotate/aruco_cv_internal.h"
+
 #include <opencv2/aruco.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -9,6 +11,8 @@
 #include <stdexcept>
 
 namespace gtforge {
+
+using namespace aruco_internal;
 
 namespace {
 
@@ -45,65 +49,12 @@ cv::Ptr<cv::aruco::GridBoard> MakeGridBoard(const ArucoBoardSpec& b) {
                                       static_cast<float>(b.marker_separation), Dictionary(b.dictionary), b.first_id);
 }
 
-// A view of an Image8 as a cv::Mat (no copy).
-cv::Mat AsMat(const Image8& image) {
-  return cv::Mat(image.height, image.width, CV_8UC(image.channels), const_cast<uint8_t*>(image.data.data()));
-}
-
-Image8 FromMat(const cv::Mat& mat) {
-  Image8 out(mat.cols, mat.rows, mat.channels());
-  cv::Mat view(mat.rows, mat.cols, mat.type(), out.data.data());
-  mat.copyTo(view);
-  return out;
-}
-
 cv::Mat Gray(const Image8& image) {
   if (image.channels == 1) return AsMat(image);
   if (image.channels != 3) throw std::invalid_argument("tracking needs a gray or RGB image");
   cv::Mat gray;
   cv::cvtColor(AsMat(image), gray, cv::COLOR_RGB2GRAY);
   return gray;
-}
-
-cv::Mat CameraMatrix(const CaptureCamera& c) {
-  const Eigen::Matrix3d k = c.pinhole.K();
-  cv::Mat m(3, 3, CV_64F);
-  for (int r = 0; r < 3; ++r)
-    for (int col = 0; col < 3; ++col) m.at<double>(r, col) = k(r, col);
-  return m;
-}
-
-cv::Mat DistortionVector(const CaptureCamera& c) {
-  cv::Mat d(1, static_cast<int>(c.distortion.size()), CV_64F);
-  for (size_t i = 0; i < c.distortion.size(); ++i) d.at<double>(0, static_cast<int>(i)) = c.distortion[i];
-  return d;
-}
-
-Rigid3 PoseFromRvecTvec(const cv::Mat& rvec, const cv::Mat& tvec) {
-  cv::Mat r;
-  cv::Rodrigues(rvec, r);
-  Rigid3 pose;
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) pose.rotation(i, j) = r.at<double>(i, j);
-    pose.translation[i] = tvec.at<double>(i);
-  }
-  return pose;
-}
-
-void RvecTvecFromPose(const Rigid3& pose, cv::Mat& rvec, cv::Mat& tvec) {
-  cv::Mat r(3, 3, CV_64F);
-  tvec = cv::Mat(3, 1, CV_64F);
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) r.at<double>(i, j) = pose.rotation(i, j);
-    tvec.at<double>(i) = pose.translation[i];
-  }
-  cv::Rodrigues(r, rvec);
-}
-
-std::vector<cv::Point3d> BoardCorners(const ArucoBoardSpec& board, int index) {
-  std::vector<cv::Point3d> out;
-  for (const Eigen::Vector3d& p : board.MarkerCorners(index)) out.emplace_back(p.x(), p.y(), p.z());
-  return out;
 }
 
 }  // namespace
@@ -207,17 +158,6 @@ double RotationDegBetween(const cv::Mat& rvec_a, const cv::Mat& rvec_b) {
   return std::abs(Eigen::AngleAxisd(a.rotation.transpose() * b.rotation).angle()) * 180 / M_PI;
 }
 
-double ReprojectionRms(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& pixels,
-                       const cv::Mat& rvec, const cv::Mat& tvec, const cv::Mat& k, const cv::Mat& dist) {
-  std::vector<cv::Point2d> projected;
-  cv::projectPoints(object, rvec, tvec, k, dist, projected);
-  double sum = 0;
-  for (size_t i = 0; i < pixels.size(); ++i) {
-    const cv::Point2d d = projected[i] - pixels[i];
-    sum += d.dot(d);
-  }
-  return std::sqrt(sum / pixels.size());
-}
 
 }  // namespace
 
@@ -340,77 +280,6 @@ BoardDetection BoardTracker::Track(const Image8& image) const {
     }
   }
   return out;
-}
-
-Image8 DrawTrackOverlay(const Image8& image, const BoardDetection& detection, const ArucoBoardSpec& board,
-                        const CaptureCamera& camera) {
-  cv::Mat canvas;
-  if (image.channels == 1) cv::cvtColor(AsMat(image), canvas, cv::COLOR_GRAY2RGB);
-  else canvas = AsMat(image).clone();
-  std::vector<std::vector<cv::Point2f>> corners;
-  std::vector<int> ids;
-  for (const MarkerDetection& m : detection.markers) {
-    std::vector<cv::Point2f> c;
-    for (const Eigen::Vector2d& p : m.corners) c.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
-    corners.push_back(c);
-    ids.push_back(m.id);
-  }
-  if (!ids.empty()) cv::aruco::drawDetectedMarkers(canvas, corners, ids, cv::Scalar(0, 255, 0));
-  const FrameTrack& t = detection.track;
-  if (t.cam_from_board) {
-    cv::Mat rvec, tvec;
-    RvecTvecFromPose(*t.cam_from_board, rvec, tvec);
-    const cv::Mat k = CameraMatrix(camera), dist = DistortionVector(camera);
-    std::vector<cv::Point3d> all;
-    for (int i = 0; i < board.MarkerCount(); ++i)
-      for (const cv::Point3d& p : BoardCorners(board, i)) all.push_back(p);
-    std::vector<cv::Point2d> projected;
-    cv::projectPoints(all, rvec, tvec, k, dist, projected);
-    for (const cv::Point2d& p : projected) cv::circle(canvas, p, 3, cv::Scalar(255, 0, 255), 1, cv::LINE_AA);
-    // drawFrameAxes colours x, y, z as BGR red, green, blue; on this RGB canvas swap the order.
-    std::vector<cv::Point3d> axes = {{0, 0, 0}, {board.marker_length, 0, 0}, {0, board.marker_length, 0},
-                                     {0, 0, board.marker_length}};
-    std::vector<cv::Point2d> a;
-    cv::projectPoints(axes, rvec, tvec, k, dist, a);
-    cv::line(canvas, a[0], a[1], cv::Scalar(255, 0, 0), 2, cv::LINE_AA);
-    cv::line(canvas, a[0], a[2], cv::Scalar(0, 255, 0), 2, cv::LINE_AA);
-    cv::line(canvas, a[0], a[3], cv::Scalar(0, 0, 255), 2, cv::LINE_AA);
-  }
-  char text[200];
-  std::snprintf(text, sizeof(text), "%s  markers %d  rms %.2f px", TrackVerdictName(t.verdict), t.markers, t.rms_px);
-  const cv::Scalar colour = t.accepted() ? cv::Scalar(0, 200, 0) : cv::Scalar(230, 0, 0);
-  cv::putText(canvas, text, cv::Point(8, 22), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
-  cv::putText(canvas, text, cv::Point(8, 22), cv::FONT_HERSHEY_SIMPLEX, 0.6, colour, 1, cv::LINE_AA);
-  return FromMat(canvas);
-}
-
-namespace {
-
-void UndistortMaps(const CaptureCamera& camera, int width, int height, cv::Mat& map1, cv::Mat& map2) {
-  const cv::Mat k = CameraMatrix(camera);
-  cv::initUndistortRectifyMap(k, DistortionVector(camera), cv::Mat(), k, cv::Size(width, height), CV_32FC1, map1,
-                              map2);
-}
-
-}  // namespace
-
-Image8 UndistortColor(const Image8& image, const CaptureCamera& camera) {
-  if (camera.distortion.empty()) return image;
-  cv::Mat map1, map2, out;
-  UndistortMaps(camera, image.width, image.height, map1, map2);
-  cv::remap(AsMat(image), out, map1, map2, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
-  return FromMat(out);
-}
-
-Image16 UndistortDepth(const Image16& depth, const CaptureCamera& camera) {
-  if (camera.distortion.empty()) return depth;
-  cv::Mat map1, map2, out;
-  UndistortMaps(camera, depth.width, depth.height, map1, map2);
-  const cv::Mat in(depth.height, depth.width, CV_16UC1, const_cast<uint16_t*>(depth.data.data()));
-  cv::remap(in, out, map1, map2, cv::INTER_NEAREST, cv::BORDER_CONSTANT);
-  Image16 result(depth.width, depth.height, 1);
-  out.copyTo(cv::Mat(depth.height, depth.width, CV_16UC1, result.data.data()));
-  return result;
 }
 
 }  // namespace gtforge

@@ -1,5 +1,7 @@
 #include "annotate/board_calibration.h"
 
+#include "annotate/aruco_cv_internal.h"
+
 #include <opencv2/calib3d.hpp>
 
 #include <algorithm>
@@ -33,17 +35,12 @@ ViewPoints PointsOf(const ArucoBoardSpec& board, const std::vector<MarkerDetecti
 
 // RMS of one photo's corners under K, dist with its own best pose (IPPE + Levenberg-Marquardt).
 double PosedRms(const ViewPoints& v, const cv::Mat& k, const cv::Mat& dist) {
+  const std::vector<cv::Point3d> object(v.object.begin(), v.object.end());
+  const std::vector<cv::Point2d> image(v.image.begin(), v.image.end());
   cv::Mat rvec, tvec;
-  cv::solvePnP(v.object, v.image, k, dist, rvec, tvec, false, cv::SOLVEPNP_IPPE);
-  cv::solvePnPRefineLM(v.object, v.image, k, dist, rvec, tvec);
-  std::vector<cv::Point2f> projected;
-  cv::projectPoints(v.object, rvec, tvec, k, dist, projected);
-  double sum = 0;
-  for (size_t i = 0; i < projected.size(); ++i) {
-    const cv::Point2f d = projected[i] - v.image[i];
-    sum += d.dot(d);
-  }
-  return std::sqrt(sum / projected.size());
+  cv::solvePnP(object, image, k, dist, rvec, tvec, false, cv::SOLVEPNP_IPPE);
+  cv::solvePnPRefineLM(object, image, k, dist, rvec, tvec);
+  return aruco_internal::ReprojectionRms(object, image, rvec, tvec, k, dist);
 }
 
 }  // namespace
