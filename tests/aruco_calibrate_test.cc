@@ -105,7 +105,9 @@ TEST(ArucoCalibrate, RecoversAKnownLensAndDropsAnOddPhoto) {
 
 TEST(ArucoCalibrate, MixedImageSizesAreRefusedNamingTheFirstOddFile) {
   TempDir dir;
-  WritePhotos(dir / "photos", "a", TrueLens(), 0, 3, 3);
+  CaptureCamera landscape;  // pinhole: the sizes are what matters here
+  landscape.pinhole = {600, 600, 319.5, 239.5, 640, 480};
+  WritePhotos(dir / "photos", "a", landscape, 0, 3, 3);
   CaptureCamera portrait;
   portrait.pinhole = {600, 600, 239.5, 319.5, 480, 640};
   WritePhotos(dir / "photos", "b", portrait, 3, 2, 3);

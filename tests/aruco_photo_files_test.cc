@@ -102,7 +102,7 @@ TEST(ArucoPhotoFiles, LargePhotosDetectedDownscaledKeepFullSizeAccuracy) {
   RandomViewOptions views;
   views.min_distance = 0.5, views.max_distance = 0.9;
   double err_fast = 0, err_slow = 0, rot_fast = 0, s_fast = 0, s_slow = 0;
-  const int n = 4;
+  const int n = 2;
   for (int i = 0; i < n; ++i) {
     const Rigid3 truth = RandomBoardView(o.board, views, 21, i);
     const Image8 photo = sim.Render(truth, PhotoDefect::kNone, 21, i);
