@@ -86,6 +86,18 @@ TEST(ArucoPhotoFiles, ExifRotatedJpegsAreTrackedAsStoredAndATurnedCameraIsRefuse
                           " says 480x640 (the same size turned: gtforge reads pixels as stored, without the EXIF"),
             std::string::npos) << t.output;
   EXPECT_FALSE(fs::exists(dir / "t2.json"));
+  // Labelled, the rotated JPEGs become PNGs of the stored pixels (a reader that applies the flag
+  // would turn a copied JPEG away from K and the masks).
+  const auto l = RunGtforge("aruco label --track " + (dir / "t.json").string() + " --objects " +
+                            (SourceDir() / "samples" / "aruco" / "objects.json").string() + " -o " +
+                            (dir / "bop").string() + " -q");
+  ASSERT_EQ(l.exit_code, 0) << l.output;
+  const fs::path rgb = dir / "bop" / "train_real" / "000000" / "rgb";
+  EXPECT_TRUE(fs::exists(rgb / "000000.png"));
+  EXPECT_FALSE(fs::exists(rgb / "000000.jpg"));
+  const Image8 labelled = ReadPng8(rgb / "000000.png");
+  EXPECT_EQ(labelled.width, 640);
+  EXPECT_EQ(labelled.height, 480);
 }
 
 TEST(ArucoPhotoFiles, LargePhotosDetectedDownscaledKeepFullSizeAccuracy) {
