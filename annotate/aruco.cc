@@ -1,5 +1,7 @@
 #include "annotate/aruco.h"
 
+#include "annotate/aruco_cv_internal.h"
+
 #include <opencv2/aruco.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -9,6 +11,8 @@
 #include <stdexcept>
 
 namespace gtforge {
+
+using namespace aruco_internal;
 
 namespace {
 
@@ -45,65 +49,12 @@ cv::Ptr<cv::aruco::GridBoard> MakeGridBoard(const ArucoBoardSpec& b) {
                                       static_cast<float>(b.marker_separation), Dictionary(b.dictionary), b.first_id);
 }
 
-// A view of an Image8 as a cv::Mat (no copy).
-cv::Mat AsMat(const Image8& image) {
-  return cv::Mat(image.height, image.width, CV_8UC(image.channels), const_cast<uint8_t*>(image.data.data()));
-}
-
-Image8 FromMat(const cv::Mat& mat) {
-  Image8 out(mat.cols, mat.rows, mat.channels());
-  cv::Mat view(mat.rows, mat.cols, mat.type(), out.data.data());
-  mat.copyTo(view);
-  return out;
-}
-
 cv::Mat Gray(const Image8& image) {
   if (image.channels == 1) return AsMat(image);
   if (image.channels != 3) throw std::invalid_argument("tracking needs a gray or RGB image");
   cv::Mat gray;
   cv::cvtColor(AsMat(image), gray, cv::COLOR_RGB2GRAY);
   return gray;
-}
-
-cv::Mat CameraMatrix(const CaptureCamera& c) {
-  const Eigen::Matrix3d k = c.pinhole.K();
-  cv::Mat m(3, 3, CV_64F);
-  for (int r = 0; r < 3; ++r)
-    for (int col = 0; col < 3; ++col) m.at<double>(r, col) = k(r, col);
-  return m;
-}
-
-cv::Mat DistortionVector(const CaptureCamera& c) {
-  cv::Mat d(1, static_cast<int>(c.distortion.size()), CV_64F);
-  for (size_t i = 0; i < c.distortion.size(); ++i) d.at<double>(0, static_cast<int>(i)) = c.distortion[i];
-  return d;
-}
-
-Rigid3 PoseFromRvecTvec(const cv::Mat& rvec, const cv::Mat& tvec) {
-  cv::Mat r;
-  cv::Rodrigues(rvec, r);
-  Rigid3 pose;
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) pose.rotation(i, j) = r.at<double>(i, j);
-    pose.translation[i] = tvec.at<double>(i);
-  }
-  return pose;
-}
-
-void RvecTvecFromPose(const Rigid3& pose, cv::Mat& rvec, cv::Mat& tvec) {
-  cv::Mat r(3, 3, CV_64F);
-  tvec = cv::Mat(3, 1, CV_64F);
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) r.at<double>(i, j) = pose.rotation(i, j);
-    tvec.at<double>(i) = pose.translation[i];
-  }
-  cv::Rodrigues(r, rvec);
-}
-
-std::vector<cv::Point3d> BoardCorners(const ArucoBoardSpec& board, int index) {
-  std::vector<cv::Point3d> out;
-  for (const Eigen::Vector3d& p : board.MarkerCorners(index)) out.emplace_back(p.x(), p.y(), p.z());
-  return out;
 }
 
 }  // namespace
@@ -150,6 +101,8 @@ void TrackOptions::Check() const {
   if (refinement_window < 1) throw std::invalid_argument("--refine-window must be >= 1 px");
   if (min_markers < 1) throw std::invalid_argument("--min-markers must be >= 1");
   if (!(max_rms_px > 0)) throw std::invalid_argument("--max-rms must be > 0 px");
+  if (!(ambiguity_ratio >= 0)) throw std::invalid_argument("--flip-ratio must be >= 0");
+  if (detect_max_side < 0) throw std::invalid_argument("--detect-max-side must be >= 0 px");
 }
 
 struct BoardTracker::Impl {
@@ -158,16 +111,24 @@ struct BoardTracker::Impl {
   TrackOptions options;
   cv::Ptr<cv::aruco::GridBoard> board;
   cv::Ptr<cv::aruco::DetectorParameters> params;
-  cv::Mat k, dist;
+  cv::Mat k, dist;  // empty without a camera
+  bool has_camera = false;
 };
 
 BoardTracker::BoardTracker(const ArucoBoardSpec& board, const CaptureCamera& camera, const TrackOptions& options)
+    : BoardTracker(board, options) {
+  camera.pinhole.Check();
+  impl_->camera = camera;
+  impl_->k = CameraMatrix(camera);
+  impl_->dist = DistortionVector(camera);
+  impl_->has_camera = true;
+}
+
+BoardTracker::BoardTracker(const ArucoBoardSpec& board, const TrackOptions& options)
     : impl_(std::make_unique<Impl>()) {
   CheckBoard(board);
   options.Check();
-  camera.pinhole.Check();
   impl_->spec = board;
-  impl_->camera = camera;
   impl_->options = options;
   impl_->board = MakeGridBoard(board);
   impl_->params = cv::aruco::DetectorParameters::create();
@@ -178,8 +139,6 @@ BoardTracker::BoardTracker(const ArucoBoardSpec& board, const CaptureCamera& cam
     case CornerRefinement::kApriltag: impl_->params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_APRILTAG; break;
   }
   impl_->params->cornerRefinementWinSize = options.refinement_window;
-  impl_->k = CameraMatrix(camera);
-  impl_->dist = DistortionVector(camera);
 }
 
 BoardTracker::~BoardTracker() = default;
@@ -191,30 +150,74 @@ int BoardTracker::DetectOnly(const Image8& image) const {
   return static_cast<int>(ids.size());
 }
 
-BoardDetection BoardTracker::Track(const Image8& image) const {
+namespace {
+
+double RotationDegBetween(const cv::Mat& rvec_a, const cv::Mat& rvec_b) {
+  const Rigid3 a = PoseFromRvecTvec(rvec_a, cv::Mat::zeros(3, 1, CV_64F));
+  const Rigid3 b = PoseFromRvecTvec(rvec_b, cv::Mat::zeros(3, 1, CV_64F));
+  return std::abs(Eigen::AngleAxisd(a.rotation.transpose() * b.rotation).angle()) * 180 / M_PI;
+}
+
+
+}  // namespace
+
+std::vector<MarkerDetection> BoardTracker::Detect(const Image8& image, double* detect_scale) const {
   const Impl& s = *impl_;
   const cv::Mat gray = Gray(image);
   std::vector<std::vector<cv::Point2f>> corners, rejected;
   std::vector<int> ids;
-  cv::aruco::detectMarkers(gray, s.board->dictionary, corners, ids, s.params, rejected);
+  const int side = std::max(gray.cols, gray.rows);
+  double scale = 1;
+  if (s.options.detect_max_side > 0 && side > s.options.detect_max_side) {
+    // Search on a downscaled copy, then bring every corner (and rejected candidate) back to full
+    // resolution: pixel centres map as (x + 0.5) / scale - 0.5.
+    scale = static_cast<double>(s.options.detect_max_side) / side;
+    cv::Mat small;
+    cv::resize(gray, small, cv::Size(), scale, scale, cv::INTER_AREA);
+    cv::aruco::detectMarkers(small, s.board->dictionary, corners, ids, s.params, rejected);
+    for (auto* list : {&corners, &rejected})
+      for (std::vector<cv::Point2f>& quad : *list)
+        for (cv::Point2f& p : quad) p = (p + cv::Point2f(0.5f, 0.5f)) / static_cast<float>(scale) - cv::Point2f(0.5f, 0.5f);
+    if (s.options.refinement != CornerRefinement::kNone && !ids.empty()) {
+      // The small image's corners are good to a fraction of its pixel: a window of the
+      // refinement window in small pixels covers that at full resolution.
+      const int win = static_cast<int>(std::ceil(s.options.refinement_window / scale));
+      std::vector<cv::Point2f> flat;
+      for (const auto& quad : corners) flat.insert(flat.end(), quad.begin(), quad.end());
+      cv::cornerSubPix(gray, flat, cv::Size(win, win), cv::Size(-1, -1),
+                       cv::TermCriteria(cv::TermCriteria::MAX_ITER | cv::TermCriteria::EPS, 30, 0.01));
+      for (size_t m = 0; m < corners.size(); ++m)
+        for (int c = 0; c < 4; ++c) corners[m][c] = flat[m * 4 + c];
+    }
+  } else {
+    cv::aruco::detectMarkers(gray, s.board->dictionary, corners, ids, s.params, rejected);
+  }
   if (s.options.refine_detected && !ids.empty()) {
     cv::aruco::refineDetectedMarkers(gray, s.board, corners, ids, rejected, s.k, s.dist, 10.f, 3.f, true,
                                      cv::noArray(), s.params);
   }
-  BoardDetection out;
-  std::vector<cv::Point3d> object;
-  std::vector<cv::Point2d> pixels;
+  if (detect_scale) *detect_scale = scale;
+  std::vector<MarkerDetection> out;
   for (size_t m = 0; m < ids.size(); ++m) {
-    const int index = s.spec.IndexOfId(ids[m]);
-    if (index < 0) continue;
+    if (s.spec.IndexOfId(ids[m]) < 0) continue;
     MarkerDetection det;
     det.id = ids[m];
-    for (int c = 0; c < 4; ++c) {
-      det.corners[c] = {corners[m][c].x, corners[m][c].y};
-      pixels.emplace_back(corners[m][c].x, corners[m][c].y);
-    }
-    for (const cv::Point3d& p : BoardCorners(s.spec, index)) object.push_back(p);
-    out.markers.push_back(det);
+    for (int c = 0; c < 4; ++c) det.corners[c] = {corners[m][c].x, corners[m][c].y};
+    out.push_back(det);
+  }
+  return out;
+}
+
+BoardDetection BoardTracker::Track(const Image8& image) const {
+  const Impl& s = *impl_;
+  if (!s.has_camera) throw std::logic_error("BoardTracker::Track needs a camera");
+  BoardDetection out;
+  out.markers = Detect(image, &out.detect_scale);
+  std::vector<cv::Point3d> object;
+  std::vector<cv::Point2d> pixels;
+  for (const MarkerDetection& det : out.markers) {
+    for (const Eigen::Vector2d& c : det.corners) pixels.emplace_back(c.x(), c.y());
+    for (const cv::Point3d& p : BoardCorners(s.spec, s.spec.IndexOfId(det.id))) object.push_back(p);
   }
   FrameTrack& t = out.track;
   t.markers = static_cast<int>(out.markers.size());
@@ -223,20 +226,23 @@ BoardDetection BoardTracker::Track(const Image8& image) const {
     t.reason = "no marker of the board found";
     return out;
   }
-  // IPPE gives the better of the two planar solutions; LM then refines on every corner.
-  cv::Mat rvec, tvec;
-  cv::solvePnP(object, pixels, s.k, s.dist, rvec, tvec, false, cv::SOLVEPNP_IPPE);
-  cv::solvePnPRefineLM(object, pixels, s.k, s.dist, rvec, tvec);
-  std::vector<cv::Point2d> projected;
-  cv::projectPoints(object, rvec, tvec, s.k, s.dist, projected);
-  double sum = 0;
-  for (size_t i = 0; i < pixels.size(); ++i) {
-    const cv::Point2d d = projected[i] - pixels[i];
-    sum += d.dot(d);
+  // IPPE gives both planar solutions; each is refined by Levenberg-Marquardt on every corner and
+  // the better one is the pose. The other one measures how likely a flip is.
+  std::vector<cv::Mat> rvecs, tvecs;
+  cv::solvePnPGeneric(object, pixels, s.k, s.dist, rvecs, tvecs, false, cv::SOLVEPNP_IPPE);
+  std::vector<double> rms(rvecs.size());
+  for (size_t i = 0; i < rvecs.size(); ++i) {
+    cv::solvePnPRefineLM(object, pixels, s.k, s.dist, rvecs[i], tvecs[i]);
+    rms[i] = ReprojectionRms(object, pixels, rvecs[i], tvecs[i], s.k, s.dist);
   }
-  t.rms_px = std::sqrt(sum / pixels.size());
-  t.cam_from_board = PoseFromRvecTvec(rvec, tvec);
-  char reason[160];
+  const size_t best = rvecs.size() > 1 && rms[1] < rms[0] ? 1 : 0;
+  t.rms_px = rms[best];
+  t.cam_from_board = PoseFromRvecTvec(rvecs[best], tvecs[best]);
+  if (rvecs.size() > 1) {
+    out.flip_rms_px = rms[1 - best];
+    out.flip_deg = RotationDegBetween(rvecs[0], rvecs[1]);
+  }
+  char reason[200];
   if (t.markers < s.options.min_markers) {
     t.verdict = TrackVerdict::kTooFewMarkers;
     std::snprintf(reason, sizeof(reason), "%d board markers found, at least %d needed", t.markers,
@@ -249,79 +255,31 @@ BoardDetection BoardTracker::Track(const Image8& image) const {
     t.reason = reason;
   } else {
     t.verdict = TrackVerdict::kAccepted;
+    if (s.options.ambiguity_ratio > 1 && rvecs.size() > 1 && out.flip_deg > s.options.ambiguity_min_deg &&
+        out.flip_rms_px <= s.options.ambiguity_ratio * t.rms_px) {
+      // Small: the detected corners' bounding box diagonal against the image diagonal. Frontal:
+      // the board normal (its z axis) against the ray to the detected corners' centroid.
+      double min_x = 1e300, min_y = 1e300, max_x = -1e300, max_y = -1e300;
+      Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+      for (size_t i = 0; i < pixels.size(); ++i) {
+        min_x = std::min(min_x, pixels[i].x), max_x = std::max(max_x, pixels[i].x);
+        min_y = std::min(min_y, pixels[i].y), max_y = std::max(max_y, pixels[i].y);
+        centroid += *t.cam_from_board * Eigen::Vector3d(object[i].x, object[i].y, object[i].z);
+      }
+      const double extent = std::hypot(max_x - min_x, max_y - min_y) / std::hypot(image.width, image.height);
+      const Eigen::Vector3d normal = t.cam_from_board->rotation.col(2);
+      const double view_deg = std::acos(std::min(1.0, std::abs(normal.dot(centroid.normalized())))) * 180 / M_PI;
+      if (extent < s.options.ambiguity_small_fraction || view_deg < s.options.ambiguity_frontal_deg) {
+        t.verdict = TrackVerdict::kAmbiguousPose;
+        std::snprintf(reason, sizeof(reason),
+                      "the flipped planar pose (%.1f deg away) fits almost as well: RMS %.3f vs %.3f px (ratio "
+                      "limit %.2f); board spans %.0f %% of the image diagonal, seen %.0f deg off its normal",
+                      out.flip_deg, out.flip_rms_px, t.rms_px, s.options.ambiguity_ratio, extent * 100, view_deg);
+        t.reason = reason;
+      }
+    }
   }
   return out;
-}
-
-Image8 DrawTrackOverlay(const Image8& image, const BoardDetection& detection, const ArucoBoardSpec& board,
-                        const CaptureCamera& camera) {
-  cv::Mat canvas;
-  if (image.channels == 1) cv::cvtColor(AsMat(image), canvas, cv::COLOR_GRAY2RGB);
-  else canvas = AsMat(image).clone();
-  std::vector<std::vector<cv::Point2f>> corners;
-  std::vector<int> ids;
-  for (const MarkerDetection& m : detection.markers) {
-    std::vector<cv::Point2f> c;
-    for (const Eigen::Vector2d& p : m.corners) c.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
-    corners.push_back(c);
-    ids.push_back(m.id);
-  }
-  if (!ids.empty()) cv::aruco::drawDetectedMarkers(canvas, corners, ids, cv::Scalar(0, 255, 0));
-  const FrameTrack& t = detection.track;
-  if (t.cam_from_board) {
-    cv::Mat rvec, tvec;
-    RvecTvecFromPose(*t.cam_from_board, rvec, tvec);
-    const cv::Mat k = CameraMatrix(camera), dist = DistortionVector(camera);
-    std::vector<cv::Point3d> all;
-    for (int i = 0; i < board.MarkerCount(); ++i)
-      for (const cv::Point3d& p : BoardCorners(board, i)) all.push_back(p);
-    std::vector<cv::Point2d> projected;
-    cv::projectPoints(all, rvec, tvec, k, dist, projected);
-    for (const cv::Point2d& p : projected) cv::circle(canvas, p, 3, cv::Scalar(255, 0, 255), 1, cv::LINE_AA);
-    // drawFrameAxes colours x, y, z as BGR red, green, blue; on this RGB canvas swap the order.
-    std::vector<cv::Point3d> axes = {{0, 0, 0}, {board.marker_length, 0, 0}, {0, board.marker_length, 0},
-                                     {0, 0, board.marker_length}};
-    std::vector<cv::Point2d> a;
-    cv::projectPoints(axes, rvec, tvec, k, dist, a);
-    cv::line(canvas, a[0], a[1], cv::Scalar(255, 0, 0), 2, cv::LINE_AA);
-    cv::line(canvas, a[0], a[2], cv::Scalar(0, 255, 0), 2, cv::LINE_AA);
-    cv::line(canvas, a[0], a[3], cv::Scalar(0, 0, 255), 2, cv::LINE_AA);
-  }
-  char text[200];
-  std::snprintf(text, sizeof(text), "%s  markers %d  rms %.2f px", TrackVerdictName(t.verdict), t.markers, t.rms_px);
-  const cv::Scalar colour = t.accepted() ? cv::Scalar(0, 200, 0) : cv::Scalar(230, 0, 0);
-  cv::putText(canvas, text, cv::Point(8, 22), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
-  cv::putText(canvas, text, cv::Point(8, 22), cv::FONT_HERSHEY_SIMPLEX, 0.6, colour, 1, cv::LINE_AA);
-  return FromMat(canvas);
-}
-
-namespace {
-
-void UndistortMaps(const CaptureCamera& camera, int width, int height, cv::Mat& map1, cv::Mat& map2) {
-  const cv::Mat k = CameraMatrix(camera);
-  cv::initUndistortRectifyMap(k, DistortionVector(camera), cv::Mat(), k, cv::Size(width, height), CV_32FC1, map1,
-                              map2);
-}
-
-}  // namespace
-
-Image8 UndistortColor(const Image8& image, const CaptureCamera& camera) {
-  if (camera.distortion.empty()) return image;
-  cv::Mat map1, map2, out;
-  UndistortMaps(camera, image.width, image.height, map1, map2);
-  cv::remap(AsMat(image), out, map1, map2, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
-  return FromMat(out);
-}
-
-Image16 UndistortDepth(const Image16& depth, const CaptureCamera& camera) {
-  if (camera.distortion.empty()) return depth;
-  cv::Mat map1, map2, out;
-  UndistortMaps(camera, depth.width, depth.height, map1, map2);
-  const cv::Mat in(depth.height, depth.width, CV_16UC1, const_cast<uint16_t*>(depth.data.data()));
-  cv::remap(in, out, map1, map2, cv::INTER_NEAREST, cv::BORDER_CONSTANT);
-  Image16 result(depth.width, depth.height, 1);
-  out.copyTo(cv::Mat(depth.height, depth.width, CV_16UC1, result.data.data()));
-  return result;
 }
 
 }  // namespace gtforge
