@@ -426,6 +426,7 @@ std::vector<BopPoseResult> ReadBopResults(const fs::path& path) {
       return std::stoi(t);
     };
     BopPoseResult r;
+    r.line = line_no;
     r.scene_id = integer(fields[0], "scene_id");
     r.im_id = integer(fields[1], "im_id");
     r.obj_id = integer(fields[2], "obj_id");

@@ -23,6 +23,7 @@ struct BopPoseResult {
   double score = 0;
   Rigid3 cam_from_model;  // metres in memory
   double time = -1;       // seconds per image, -1 if unknown
+  int line = 0;           // line number in the file it was read from (0: not read)
 };
 
 // camera.json: cx, cy, depth_scale, fx, fy, height, width.

@@ -28,30 +28,40 @@ cv::Scalar Colour(size_t i) {
 }  // namespace
 
 std::string EncodePrCurvePng(const std::string& title, const std::vector<PrCurve>& curves, int width, int height) {
+  return EncodeCurvePlotPng(title, curves, PlotAxes{}, width, height);
+}
+
+std::string EncodeCurvePlotPng(const std::string& title, const std::vector<PrCurve>& curves, const PlotAxes& axes,
+                               int width, int height) {
   cv::Mat img(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
   const int left = 70, top = 45, bottom = 60, legend_w = 230;
   const int plot_w = width - left - legend_w - 20, plot_h = height - top - bottom;
-  auto px = [&](double r, double p) {
+  auto px = [&](double x, double y) {
+    const double r = (x - axes.x_min) / (axes.x_max - axes.x_min), p = (y - axes.y_min) / (axes.y_max - axes.y_min);
     return cv::Point(left + static_cast<int>(std::lround(std::clamp(r, 0.0, 1.0) * plot_w)),
                      top + plot_h - static_cast<int>(std::lround(std::clamp(p, 0.0, 1.0) * plot_h)));
   };
   const int font = cv::FONT_HERSHEY_SIMPLEX;
   const cv::Scalar black(0, 0, 0), grid(225, 225, 225);
   for (int k = 0; k <= 10; ++k) {
-    const double v = k / 10.0;
-    cv::line(img, px(v, 0), px(v, 1), grid, 1);
-    cv::line(img, px(0, v), px(1, v), grid, 1);
+    const double x = axes.x_min + k / 10.0 * (axes.x_max - axes.x_min);
+    const double y = axes.y_min + k / 10.0 * (axes.y_max - axes.y_min);
+    cv::line(img, px(x, axes.y_min), px(x, axes.y_max), grid, 1);
+    cv::line(img, px(axes.x_min, y), px(axes.x_max, y), grid, 1);
     if (k % 2) continue;
-    char text[8];
-    std::snprintf(text, sizeof text, "%.1f", v);
-    cv::line(img, px(v, 0), px(v, 0) + cv::Point(0, 5), black, 1);
-    cv::line(img, px(0, v), px(0, v) - cv::Point(5, 0), black, 1);
-    cv::putText(img, text, px(v, 0) + cv::Point(-12, 22), font, 0.45, black, 1, cv::LINE_AA);
-    cv::putText(img, text, px(0, v) + cv::Point(-38, 5), font, 0.45, black, 1, cv::LINE_AA);
+    char xt[16], yt[16];
+    std::snprintf(xt, sizeof xt, "%.3g", x);
+    std::snprintf(yt, sizeof yt, "%.3g", y);
+    if (axes.x_min == 0 && axes.x_max == 1) std::snprintf(xt, sizeof xt, "%.1f", x);
+    if (axes.y_min == 0 && axes.y_max == 1) std::snprintf(yt, sizeof yt, "%.1f", y);
+    cv::line(img, px(x, axes.y_min), px(x, axes.y_min) + cv::Point(0, 5), black, 1);
+    cv::line(img, px(axes.x_min, y), px(axes.x_min, y) - cv::Point(5, 0), black, 1);
+    cv::putText(img, xt, px(x, axes.y_min) + cv::Point(-12, 22), font, 0.45, black, 1, cv::LINE_AA);
+    cv::putText(img, yt, px(axes.x_min, y) + cv::Point(-38, 5), font, 0.45, black, 1, cv::LINE_AA);
   }
-  cv::rectangle(img, px(0, 1), px(1, 0), black, 1);
-  cv::putText(img, "recall", cv::Point(left + plot_w / 2 - 25, height - 15), font, 0.55, black, 1, cv::LINE_AA);
-  cv::putText(img, "precision", cv::Point(8, top - 12), font, 0.55, black, 1, cv::LINE_AA);
+  cv::rectangle(img, px(axes.x_min, axes.y_max), px(axes.x_max, axes.y_min), black, 1);
+  cv::putText(img, axes.x_label, cv::Point(left + plot_w / 2 - 25, height - 15), font, 0.55, black, 1, cv::LINE_AA);
+  cv::putText(img, axes.y_label, cv::Point(8, top - 12), font, 0.55, black, 1, cv::LINE_AA);
   cv::putText(img, title, cv::Point(left + 80, 28), font, 0.65, black, 1, cv::LINE_AA);
 
   for (size_t c = 0; c < curves.size(); ++c) {

@@ -12,6 +12,7 @@
 #include "libdata/parallel.h"
 #include "libdata/scannet_det_classes.h"
 #include "tools/cli/cli.h"
+#include "tools/cli/eval_commands.h"
 #include "tools/pipelines/eval_det.h"
 
 namespace gtforge {
@@ -115,6 +116,7 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
     a->labels = a->label_names == "nyu40" ? DetIntLabels::kNyu40 : DetIntLabels::kClassIndex;
     exit_code = RunEvalDetCommand(*a);
   });
+  AddEvalPoseCommand(*eval, exit_code);
 
 }
 

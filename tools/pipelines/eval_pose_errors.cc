@@ -1,0 +1,134 @@
+#include "tools/pipelines/eval_pose_errors.h"
+
+#include <cmath>
+#include <limits>
+#include <set>
+#include <stdexcept>
+
+#include "formats/dataset_paths.h"
+#include "formats/image_io.h"
+#include "formats/mesh_io.h"
+#include "formats/ply_reader.h"
+#include "libdata/parallel.h"
+#include "libdata/vsd.h"
+#include "render/renderer.h"
+
+namespace gtforge {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The vertices of a PLY in file units (mm), as bop_toolkit's inout.load_ply gives "pts".
+std::vector<Eigen::Vector3d> PlyVertices(const fs::path& path, double scale) {
+  const PlyData ply = ReadPlyData(path);
+  const PlyData::Element* v = ply.Find("vertex");
+  if (!v || !v->scalars.count("x") || !v->scalars.count("y") || !v->scalars.count("z") || v->count == 0)
+    throw std::runtime_error(path.string() + ": no vertex x, y, z");
+  std::vector<Eigen::Vector3d> pts(v->count);
+  for (size_t i = 0; i < v->count; ++i) {
+    pts[i] = Eigen::Vector3d(v->scalars.at("x")[i], v->scalars.at("y")[i], v->scalars.at("z")[i]) * scale;
+    if (!pts[i].allFinite()) throw std::runtime_error(path.string() + ": vertex " + std::to_string(i) + " is not finite");
+  }
+  return pts;
+}
+
+// The model alone at cam_from_model, rendered at K: its distance image.
+ImageF RenderDistance(const PoseEvalModels& m, int obj_id, const Rigid3& cam_from_model, const PinholeCamera& cam) {
+  const RayScene scene(*m.library, {MeshInstance{m.mesh_index.at(obj_id), cam_from_model}});
+  RenderOptions ro;
+  ro.rgb = false;
+  ro.threads = 1;
+  return DepthToDistance(RenderFrame(scene, cam, Rigid3(), ro).depth, cam.K());
+}
+
+}  // namespace
+
+PoseEvalModels LoadPoseEvalModels(const PoseEvalInputs& in, bool for_vsd, double max_sym_disc_step) {
+  std::set<int> used;
+  for (const PoseEvalImage& im : in.images)
+    for (const auto& [obj_id, n] : im.inst_count) used.insert(obj_id);
+  const DatasetPaths paths(in.dataset, DatasetLayout::kBop);
+  PoseEvalModels m;
+  std::vector<TriangleMesh> meshes;
+  for (int obj_id : used) {
+    const ModelInfo& info = in.models_info.at(obj_id);
+    const fs::path path = paths.ModelPath(obj_id);
+    m.points[obj_id] = std::make_shared<PosePoints>(PlyVertices(path, 1e-3));
+    m.symmetries[obj_id] = SymmetryTransformations(info, max_sym_disc_step);
+    m.symmetric[obj_id] = !info.symmetries_discrete.empty() || !info.symmetries_continuous.empty();
+    if (for_vsd) {
+      m.mesh_index[obj_id] = static_cast<int>(meshes.size());
+      meshes.push_back(LoadMesh(path, 1e-3));
+    }
+  }
+  if (for_vsd) m.library = std::make_unique<MeshLibrary>(std::move(meshes));
+  return m;
+}
+
+std::vector<std::vector<std::vector<PosePairErrors>>> ComputePoseErrors(const PoseEvalInputs& in,
+                                                                        const PoseEvalModels& models,
+                                                                        const PoseErrorOptions& o,
+                                                                        ProgressReporter& progress) {
+  const std::vector<double> taus = o.vsd_taus.empty() ? Bop19VsdTaus() : o.vsd_taus;
+  if (o.vsd && !models.library) throw std::invalid_argument("ComputePoseErrors: VSD needs the models' meshes");
+  std::vector<std::vector<std::vector<PosePairErrors>>> out(in.images.size());
+  ProgressTask task(progress, "pose errors", static_cast<long long>(in.counts.evaluated));
+  ParallelFor(static_cast<int>(in.images.size()), o.threads, [&](int i) {
+    const PoseEvalImage& im = in.images[i];
+    const Eigen::Matrix3d& K = im.camera.K;
+    const PinholeCamera cam = PinholeCamera::FromK(K, in.width, in.height);
+    ImageF test_dist;
+    std::map<int, ImageF> gt_dist;  // gt_id -> rendered distance image, on first use
+    if (o.vsd && !im.estimates.empty()) {
+      const Image16 raw = ReadPng16(im.depth_path);
+      if (raw.width != in.width || raw.height != in.height)
+        throw std::runtime_error(im.depth_path.string() + ": " + std::to_string(raw.width) + "x" +
+                                 std::to_string(raw.height) + ", expected camera.json's " + std::to_string(in.width) +
+                                 "x" + std::to_string(in.height));
+      ImageF depth(raw.width, raw.height);
+      for (size_t k = 0; k < raw.data.size(); ++k) depth.data[k] = static_cast<float>(raw.data[k] * im.camera.depth_scale * 1e-3);
+      test_dist = DepthToDistance(depth, K);
+    }
+    auto& im_out = out[i];
+    im_out.resize(im.estimates.size());
+    for (size_t e = 0; e < im.estimates.size(); ++e) {
+      const PoseEvalEstimate& est = im.estimates[e];
+      const ModelInfo& info = in.models_info.at(est.obj_id);
+      const PosePoints& pts = *models.points.at(est.obj_id);
+      const std::vector<ModelSymmetry>& syms = models.symmetries.at(est.obj_id);
+      ImageF est_dist;
+      for (size_t g = 0; g < im.gt.size(); ++g) {
+        if (im.gt[g].obj_id != est.obj_id) continue;
+        const Rigid3& gt = im.gt[g].cam_from_model;
+        PosePairErrors p;
+        p.gt_id = static_cast<int>(g);
+        const bool spheres_overlap = (est.cam_from_model.translation - gt.translation).norm() < info.diameter;
+        p.mssd = spheres_overlap ? MssdError(est.cam_from_model, gt, pts, syms) : kInf;
+        p.mspd = MspdError(est.cam_from_model, gt, K, pts, syms);
+        p.add = spheres_overlap ? AddError(est.cam_from_model, gt, pts) : kInf;
+        p.adi = spheres_overlap ? AdiError(est.cam_from_model, gt, pts) : kInf;
+        p.proj = ProjError(est.cam_from_model, gt, K, pts);
+        p.re = RotationErrorDeg(est.cam_from_model.rotation, gt.rotation);
+        p.te = TranslationError(est.cam_from_model.translation, gt.translation);
+        if (o.vsd) {
+          if (!SphereProjectionsOverlap(0.5 * info.diameter, est.cam_from_model.translation, gt.translation)) {
+            p.vsd.assign(taus.size(), 1.0);
+          } else {
+            if (est_dist.empty()) est_dist = RenderDistance(models, est.obj_id, est.cam_from_model, cam);
+            auto it = gt_dist.find(p.gt_id);
+            if (it == gt_dist.end()) it = gt_dist.emplace(p.gt_id, RenderDistance(models, est.obj_id, gt, cam)).first;
+            p.vsd = VsdErrors(test_dist, est_dist, it->second, VsdParams{o.vsd_delta, taus, info.diameter});
+          }
+        }
+        im_out[e].push_back(std::move(p));
+      }
+      task.Advance();
+    }
+  });
+  return out;
+}
+
+}  // namespace gtforge

@@ -1,0 +1,53 @@
+// `gtforge eval pose`, step 2: every error of every evaluated estimate against every GT of its
+// object in its image, as bop_toolkit's eval_calc_errors.py computes them (including its
+// shortcuts: ADD, ADD-S and MSSD are +inf when the centres are a diameter or more apart, VSD is
+// 1 when the bounding spheres' projections do not overlap). VSD renders the model alone at
+// both poses with gtforge's Embree renderer at the frame's K.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "libdata/pose_error.h"
+#include "render/ray_scene.h"
+#include "tools/pipelines/eval_pose_inputs.h"
+#include "tools/pipelines/progress.h"
+
+namespace gtforge {
+
+// The models the errors need, loaded once: model points (the PLY's vertices, metres), symmetry
+// transformations, and the meshes for VSD's renders.
+struct PoseEvalModels {
+  std::map<int, std::shared_ptr<PosePoints>> points;            // obj_id
+  std::map<int, std::vector<ModelSymmetry>> symmetries;          // obj_id
+  std::map<int, bool> symmetric;                                 // has a symmetry: ADD-S for ADD(-S)
+  std::map<int, int> mesh_index;                                 // obj_id -> library mesh
+  std::unique_ptr<MeshLibrary> library;                          // only when VSD is computed
+};
+
+// Loads models/obj_{id}.ply of every object in `in.models_info` that a target names.
+PoseEvalModels LoadPoseEvalModels(const PoseEvalInputs& in, bool for_vsd, double max_sym_disc_step = 0.01);
+
+// The errors of one estimate against one GT. Metres, pixels, degrees; VSD one per tau.
+struct PosePairErrors {
+  int gt_id = 0;
+  double mssd = 0, mspd = 0, add = 0, adi = 0, proj = 0, re = 0, te = 0;
+  std::vector<double> vsd;  // empty when VSD is not computed
+};
+
+struct PoseErrorOptions {
+  bool vsd = true;
+  double vsd_delta = 0.015;  // metres
+  std::vector<double> vsd_taus;  // fractions of the diameter; empty: bop19's
+  int threads = 1;
+};
+
+// errors[i][e]: per image i of `in.images`, per estimate e, the pairs with the GTs of its object
+// (in gt order). Parallel over images; the result does not depend on the thread count.
+std::vector<std::vector<std::vector<PosePairErrors>>> ComputePoseErrors(const PoseEvalInputs& in,
+                                                                        const PoseEvalModels& models,
+                                                                        const PoseErrorOptions& options,
+                                                                        ProgressReporter& progress);
+
+}  // namespace gtforge
