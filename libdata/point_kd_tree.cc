@@ -42,7 +42,10 @@ int PointKdTree::Build(int begin, int end) {
   return id;
 }
 
-void PointKdTree::Search(int id, const Eigen::Vector3d& q, double& best_sq) const {
+// `off` holds, per axis, how far q lies outside the current node's cell along that axis (as
+// far as the splits above have cut it) and `cell_sq` their sum of squares: a lower bound on the
+// squared distance to any point of the cell (Arya & Mount's incremental distance, as nanoflann).
+void PointKdTree::Search(int id, const Eigen::Vector3d& q, double& best_sq, Eigen::Vector3d& off, double cell_sq) const {
   const Node& n = nodes_[id];
   if (n.axis < 0) {
     for (int i = n.begin; i < n.end; ++i) best_sq = std::min(best_sq, (points_[i] - q).squaredNorm());
@@ -51,13 +54,20 @@ void PointKdTree::Search(int id, const Eigen::Vector3d& q, double& best_sq) cons
   // Left holds coordinates <= split, right >= split (the median itself is on the right).
   const double d = q[n.axis] - n.split;
   const int near = d < 0 ? n.left : n.right, far = d < 0 ? n.right : n.left;
-  Search(near, q, best_sq);
-  if (d * d <= best_sq) Search(far, q, best_sq);
+  Search(near, q, best_sq, off, cell_sq);
+  const double old = off[n.axis];
+  const double far_sq = cell_sq - old * old + d * d;
+  if (far_sq <= best_sq) {
+    off[n.axis] = d;
+    Search(far, q, best_sq, off, far_sq);
+    off[n.axis] = old;
+  }
 }
 
 double PointKdTree::NearestDistance(const Eigen::Vector3d& q) const {
   double best_sq = std::numeric_limits<double>::infinity();
-  Search(0, q, best_sq);
+  Eigen::Vector3d off = Eigen::Vector3d::Zero();
+  Search(0, q, best_sq, off, 0.0);
   return std::sqrt(best_sq);
 }
 

@@ -1,6 +1,6 @@
 // A static 3D k-d tree over a point set for exact nearest-neighbour distances (ADD-S / ADI, as
 // scipy's cKDTree answers them in bop_toolkit's pose_error.adi). Median splits on the widest
-// axis, leaves of up to 8 points; queries prune by the squared distance to the split plane.
+// axis, leaves of up to 8 points; queries prune by the distance to each cell (incremental).
 #pragma once
 
 #include <Eigen/Core>
@@ -23,7 +23,7 @@ class PointKdTree {
     int left = -1, right = -1;     // children
   };
   int Build(int begin, int end);
-  void Search(int node, const Eigen::Vector3d& q, double& best_sq) const;
+  void Search(int node, const Eigen::Vector3d& q, double& best_sq, Eigen::Vector3d& off, double cell_sq) const;
 
   std::vector<Eigen::Vector3d> points_;
   std::vector<Node> nodes_;

@@ -123,7 +123,7 @@ def recall(name, th, norm):
 ths = [0.05 + i * 0.05 for i in range(10)]
 ar_mssd = sum(recall("mssd_mm", th, lambda v, o: v / models[o]["diameter"]) for th in ths) / 10
 ar_mspd = sum(recall("mspd_px", 5 + 5 * i, lambda v, o: v * 640.0 / width) for i in range(10)) / 10
-ar_vsd = sum(recall("vsd_tau%d" % k, th, lambda v, o: v) for k in range(10) for th in ths) / 100
+ar_vsd = sum(recall("vsd_tau%.2f" % (0.05 + 0.05 * k), th, lambda v, o: v) for k in range(10) for th in ths) / 100
 print(repr(ar_vsd), repr(ar_mssd), repr(ar_mspd))
 )PY";
   const std::string cmd = "/usr/bin/python3 " + Q(t / "score.py") + " " + Q(Dataset()) + " " + Q(t / "out");

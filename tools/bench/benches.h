@@ -33,5 +33,8 @@ void AddArucoBench(CLI::App& bench, int& exit_code);
 // codecs: gtforge's own codecs against the Debian library made for each: the 16-bit PNG encoder
 // vs libspng and OpenCV (libpng), the PLY reader vs assimp, NPY vs one fwrite/fread.
 void AddCodecsBench(CLI::App& bench, int& exit_code);
+// eval-pose: BOP19 pose errors/s per type over a rendered dataset, VSD against its renders alone,
+// the whole error pass on 1 and N threads.
+void AddEvalPoseBench(CLI::App& bench, int& exit_code);
 
 }  // namespace gtforge

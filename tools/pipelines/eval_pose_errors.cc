@@ -1,5 +1,6 @@
 #include "tools/pipelines/eval_pose_errors.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -35,16 +36,73 @@ std::vector<Eigen::Vector3d> PlyVertices(const fs::path& path, double scale) {
   return pts;
 }
 
-// The model alone at cam_from_model, rendered at K: its distance image.
-ImageF RenderDistance(const PoseEvalModels& m, int obj_id, const Rigid3& cam_from_model, const PinholeCamera& cam) {
+PixelRect Union(const PixelRect& a, const PixelRect& b) {
+  if (a.empty()) return b;
+  if (b.empty()) return a;
+  return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
+}
+
+// Pixels that a ball of `radius` about camera point `c` can cover (with a pixel of margin):
+// over the ball X/Z lies in [(X0 - R) / (Z0 -+ R), (X0 + R) / (Z0 -+ R)] (the nearer Z where
+// the numerator can be of the sign that makes the ratio extreme). The whole image when the
+// ball reaches the camera plane.
+PixelRect BallRect(const Eigen::Vector3d& c, double radius, const PinholeCamera& cam) {
+  const PixelRect full{0, 0, cam.width, cam.height};
+  const double near = c.z() - radius, far = c.z() + radius;
+  if (!(near > 1e-9)) return full;
+  auto range = [&](double x0, double f, double pp, int size, int& lo, int& hi) {
+    const double a = x0 - radius, b = x0 + radius;
+    const double min_ratio = a / (a <= 0 ? near : far), max_ratio = b / (b >= 0 ? near : far);
+    lo = static_cast<int>(std::clamp(std::floor(f * min_ratio + pp) - 1, 0.0, static_cast<double>(size)));
+    hi = static_cast<int>(std::clamp(std::ceil(f * max_ratio + pp) + 2, 0.0, static_cast<double>(size)));
+  };
+  PixelRect r;
+  range(c.x(), cam.fx, cam.cx, cam.width, r.x0, r.x1);
+  range(c.y(), cam.fy, cam.cy, cam.height, r.y0, r.y1);
+  return r;
+}
+
+// The model alone at cam_from_model, rendered at K over the pixels its bounding ball can cover:
+// only those rays can hit it, so the distances equal a full-frame render's.
+}  // namespace
+
+RectDistance RenderModelDistance(const PoseEvalModels& m, int obj_id, const Rigid3& cam_from_model, const PinholeCamera& cam) {
+  RectDistance out;
+  out.rect = BallRect(cam_from_model.translation, m.radius.at(obj_id), cam);
+  if (out.rect.empty()) return out;
+  PinholeCamera crop = cam;
+  crop.cx -= out.rect.x0;
+  crop.cy -= out.rect.y0;
+  crop.width = out.rect.width();
+  crop.height = out.rect.height();
   const RayScene scene(*m.library, {MeshInstance{m.mesh_index.at(obj_id), cam_from_model}});
   RenderOptions ro;
   ro.rgb = false;
   ro.threads = 1;
-  return DepthToDistance(RenderFrame(scene, cam, Rigid3(), ro).depth, cam.K());
+  out.dist = DepthToDistance(RenderFrame(scene, crop, Rigid3(), ro).depth, crop.K());
+  return out;
+}
+
+namespace {
+
+// `src` cut or zero-padded to `rect`.
+ImageF Place(const RectDistance& src, const PixelRect& rect) {
+  ImageF out(rect.width(), rect.height());
+  const PixelRect r{std::max(rect.x0, src.rect.x0), std::max(rect.y0, src.rect.y0), std::min(rect.x1, src.rect.x1),
+                    std::min(rect.y1, src.rect.y1)};
+  for (int y = r.y0; y < r.y1; ++y)
+    for (int x = r.x0; x < r.x1; ++x) out.at(x - rect.x0, y - rect.y0) = src.dist.at(x - src.rect.x0, y - src.rect.y0);
+  return out;
 }
 
 }  // namespace
+
+std::vector<double> VsdOfRenders(const RectDistance& test, const RectDistance& est, const RectDistance& gt,
+                                 const VsdParams& params) {
+  // Pixels outside both renders' rectangles are in neither silhouette: VSD ignores them.
+  const PixelRect rect = Union(est.rect, gt.rect);
+  return VsdErrors(Place(test, rect), Place(est, rect), Place(gt, rect), params);
+}
 
 PoseEvalModels LoadPoseEvalModels(const PoseEvalInputs& in, bool for_vsd, double max_sym_disc_step) {
   std::set<int> used;
@@ -58,6 +116,9 @@ PoseEvalModels LoadPoseEvalModels(const PoseEvalInputs& in, bool for_vsd, double
     const fs::path path = paths.ModelPath(obj_id);
     m.points[obj_id] = std::make_shared<PosePoints>(PlyVertices(path, 1e-3));
     m.symmetries[obj_id] = SymmetryTransformations(info, max_sym_disc_step);
+    double radius = 0;
+    for (const Eigen::Vector3d& p : m.points[obj_id]->points) radius = std::max(radius, p.norm());
+    m.radius[obj_id] = radius;
     m.symmetric[obj_id] = !info.symmetries_discrete.empty() || !info.symmetries_continuous.empty();
     if (for_vsd) {
       m.mesh_index[obj_id] = static_cast<int>(meshes.size());
@@ -80,8 +141,8 @@ std::vector<std::vector<std::vector<PosePairErrors>>> ComputePoseErrors(const Po
     const PoseEvalImage& im = in.images[i];
     const Eigen::Matrix3d& K = im.camera.K;
     const PinholeCamera cam = PinholeCamera::FromK(K, in.width, in.height);
-    ImageF test_dist;
-    std::map<int, ImageF> gt_dist;  // gt_id -> rendered distance image, on first use
+    RectDistance test_dist;
+    std::map<int, RectDistance> gt_dist;  // gt_id -> rendered distance image, on first use
     if (o.vsd && !im.estimates.empty()) {
       const Image16 raw = ReadPng16(im.depth_path);
       if (raw.width != in.width || raw.height != in.height)
@@ -90,7 +151,7 @@ std::vector<std::vector<std::vector<PosePairErrors>>> ComputePoseErrors(const Po
                                  "x" + std::to_string(in.height));
       ImageF depth(raw.width, raw.height);
       for (size_t k = 0; k < raw.data.size(); ++k) depth.data[k] = static_cast<float>(raw.data[k] * im.camera.depth_scale * 1e-3);
-      test_dist = DepthToDistance(depth, K);
+      test_dist = {PixelRect{0, 0, in.width, in.height}, DepthToDistance(depth, K)};
     }
     auto& im_out = out[i];
     im_out.resize(im.estimates.size());
@@ -99,7 +160,8 @@ std::vector<std::vector<std::vector<PosePairErrors>>> ComputePoseErrors(const Po
       const ModelInfo& info = in.models_info.at(est.obj_id);
       const PosePoints& pts = *models.points.at(est.obj_id);
       const std::vector<ModelSymmetry>& syms = models.symmetries.at(est.obj_id);
-      ImageF est_dist;
+      RectDistance est_dist;
+      bool rendered = false;
       for (size_t g = 0; g < im.gt.size(); ++g) {
         if (im.gt[g].obj_id != est.obj_id) continue;
         const Rigid3& gt = im.gt[g].cam_from_model;
@@ -117,10 +179,11 @@ std::vector<std::vector<std::vector<PosePairErrors>>> ComputePoseErrors(const Po
           if (!SphereProjectionsOverlap(0.5 * info.diameter, est.cam_from_model.translation, gt.translation)) {
             p.vsd.assign(taus.size(), 1.0);
           } else {
-            if (est_dist.empty()) est_dist = RenderDistance(models, est.obj_id, est.cam_from_model, cam);
+            if (!rendered) est_dist = RenderModelDistance(models, est.obj_id, est.cam_from_model, cam);
+            rendered = true;
             auto it = gt_dist.find(p.gt_id);
-            if (it == gt_dist.end()) it = gt_dist.emplace(p.gt_id, RenderDistance(models, est.obj_id, gt, cam)).first;
-            p.vsd = VsdErrors(test_dist, est_dist, it->second, VsdParams{o.vsd_delta, taus, info.diameter});
+            if (it == gt_dist.end()) it = gt_dist.emplace(p.gt_id, RenderModelDistance(models, est.obj_id, gt, cam)).first;
+            p.vsd = VsdOfRenders(test_dist, est_dist, it->second, VsdParams{o.vsd_delta, taus, info.diameter});
           }
         }
         im_out[e].push_back(std::move(p));

@@ -9,7 +9,10 @@
 #include <memory>
 #include <vector>
 
+#include "libdata/camera.h"
+#include "libdata/image.h"
 #include "libdata/pose_error.h"
+#include "libdata/vsd.h"
 #include "render/ray_scene.h"
 #include "tools/pipelines/eval_pose_inputs.h"
 #include "tools/pipelines/progress.h"
@@ -21,6 +24,7 @@ namespace gtforge {
 struct PoseEvalModels {
   std::map<int, std::shared_ptr<PosePoints>> points;            // obj_id
   std::map<int, std::vector<ModelSymmetry>> symmetries;          // obj_id
+  std::map<int, double> radius;                                  // largest vertex norm (metres)
   std::map<int, bool> symmetric;                                 // has a symmetry: ADD-S for ADD(-S)
   std::map<int, int> mesh_index;                                 // obj_id -> library mesh
   std::unique_ptr<MeshLibrary> library;                          // only when VSD is computed
@@ -28,6 +32,29 @@ struct PoseEvalModels {
 
 // Loads models/obj_{id}.ply of every object in `in.models_info` that a target names.
 PoseEvalModels LoadPoseEvalModels(const PoseEvalInputs& in, bool for_vsd, double max_sym_disc_step = 0.01);
+
+// A pixel rectangle [x0, x1) x [y0, y1) of the image.
+struct PixelRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool empty() const { return x1 <= x0 || y1 <= y0; }
+  int width() const { return x1 - x0; }
+  int height() const { return y1 - y0; }
+};
+
+// A distance image of `rect` (metres; 0 where nothing was hit or read).
+struct RectDistance {
+  PixelRect rect;
+  ImageF dist;
+};
+
+// The model alone at cam_from_model, rendered at `camera` (the frame's K and size) over the
+// pixels its bounding ball (largest vertex norm, one pixel of margin) can cover: only those rays
+// can hit it, so the distances equal a full-frame render's.
+RectDistance RenderModelDistance(const PoseEvalModels& models, int obj_id, const Rigid3& cam_from_model,
+                                 const PinholeCamera& camera);
+// VSD (libdata/vsd.h) over the union of the two renders' rectangles; `test` covers the frame.
+std::vector<double> VsdOfRenders(const RectDistance& test, const RectDistance& est, const RectDistance& gt,
+                                 const VsdParams& params);
 
 // The errors of one estimate against one GT. Metres, pixels, degrees; VSD one per tau.
 struct PosePairErrors {

@@ -6,6 +6,7 @@
 
 #include "formats/atomic_file.h"
 #include "formats/pr_curve_png.h"
+#include "libdata/vsd.h"
 #include "tools/pipelines/eval_pose.h"
 #include "tools/pipelines/eval_pose_report.h"
 
@@ -77,7 +78,12 @@ std::string PoseErrorsCsv(const PoseEvalInputs& in, const std::vector<std::vecto
   for (const auto& im : errors)
     for (const auto& est : im)
       for (const PosePairErrors& p : est) n_vsd = std::max(n_vsd, p.vsd.size());
-  for (size_t t = 0; t < n_vsd; ++t) out += ",vsd_tau" + std::to_string(t);
+  const std::vector<double> taus = Bop19VsdTaus();
+  for (size_t t = 0; t < n_vsd; ++t) {
+    char name[32];
+    std::snprintf(name, sizeof name, ",vsd_tau%.2f", t < taus.size() ? taus[t] : static_cast<double>(t));
+    out += name;
+  }
   out += "\n";
   for (size_t i = 0; i < in.images.size(); ++i) {
     const PoseEvalImage& im = in.images[i];
