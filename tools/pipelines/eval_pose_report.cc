@@ -184,7 +184,7 @@ std::vector<std::pair<std::string, std::string>> PosePlots(
     PrCurve mark{"0.1 d", "threshold", {0.1, 0.1}, {0, 1}};
     PlotAxes axes;
     axes.x_label = std::string(sym ? "ADD-S" : "ADD") + " / diameter";
-    axes.y_label = "share of estimates";
+    axes.y_label = "share";
     axes.x_max = top;
     axes.y_max = ymax > 0 ? std::min(1.0, std::ceil(ymax * 10 + 1e-9) / 10) : 1;
     char title[128];
