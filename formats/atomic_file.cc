@@ -8,8 +8,10 @@
 #include <cstring>
 #include <fstream>
 #include <new>
+#include <regex>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace gtforge {
 
@@ -19,6 +21,15 @@ fs::path TempPathBeside(const fs::path& path) {
   static std::atomic<unsigned> counter{0};
   return path.parent_path() /
          ("." + path.filename().string() + ".tmp" + std::to_string(getpid()) + "_" + std::to_string(counter++));
+}
+
+void RemoveStaleTempFiles(const fs::path& dir) {
+  static const std::regex kTempName(R"(\..+\.tmp[0-9]+_[0-9]+)");
+  std::vector<fs::path> stale;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (!e.is_directory() && std::regex_match(e.path().filename().string(), kTempName)) stale.push_back(e.path());
+  }
+  for (const fs::path& p : stale) fs::remove(p);
 }
 
 void WriteFileAtomic(const fs::path& path, std::string_view bytes) {

@@ -16,6 +16,10 @@ void WriteFileAtomic(const std::filesystem::path& path, std::string_view bytes);
 // file and rename it onto `path` when done (WriteFileAtomic, SensWriter).
 std::filesystem::path TempPathBeside(const std::filesystem::path& path);
 
+// Removes, under `dir` (recursively), the temporary files TempPathBeside names that a killed
+// writer left behind (`--resume` of a staged folder only gtforge writes).
+void RemoveStaleTempFiles(const std::filesystem::path& dir);
+
 // Whole file as bytes; throws std::runtime_error naming the path if it cannot be read.
 std::string ReadFileBytes(const std::filesystem::path& path);
 

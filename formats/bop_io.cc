@@ -36,15 +36,19 @@ std::array<int, 4> ReadBox(const JsonRef& ref) {
   return {v[0], v[1], v[2], v[3]};
 }
 
-// Members keyed by decimal id in numeric order (Python sorts bop_toolkit's int keys).
+// bop_toolkit's text of an object keyed by decimal id in numeric order (Python sorts its int keys),
+// as BopJsonObjectText writes it; each member is converted and printed in turn, so only one
+// member's JSON is in memory at a time (scene files of thousands of frames).
 template <typename T, typename F>
-std::vector<std::pair<std::string, json>> IdMembers(const std::map<int, T>& m, F to_json) {
-  std::vector<std::pair<std::string, json>> members;
+std::string IdObjectText(const std::map<int, T>& m, F to_json) {
+  std::string out = "{\n";
+  size_t i = 0;
   for (const auto& [id, value] : m) {
     if (id < 0) throw std::invalid_argument("BOP ids must be >= 0, got " + std::to_string(id));
-    members.emplace_back(std::to_string(id), to_json(value));
+    out += "  \"" + std::to_string(id) + "\": " + PythonJsonDumps(to_json(value));
+    out += ++i < m.size() ? ",\n" : "\n";
   }
-  return members;
+  return out + "}";
 }
 
 // Calls f(id, member) for each member of the root object, whose keys must be ids.
@@ -143,14 +147,14 @@ BopCamera ReadCameraFields(const JsonRef& root) {
 // ---- scene_camera.json -------------------------------------------------------------------------
 
 void WriteSceneCamera(const fs::path& path, const std::map<int, FrameCamera>& cameras) {
-  WriteText(path, BopJsonObjectText(IdMembers(cameras, [](const FrameCamera& f) {
+  WriteText(path, IdObjectText(cameras, [](const FrameCamera& f) {
               json j{{"cam_K", Mat3Json(f.K)}, {"depth_scale", f.depth_scale}};
               if (f.cam_from_world) {
                 j["cam_R_w2c"] = Mat3Json(f.cam_from_world->rotation);
                 j["cam_t_w2c"] = Vec3Json(f.cam_from_world->translation, kMmPerM);
               }
               return j;
-            })));
+            }));
 }
 
 FrameCamera ReadFrameCamera(const JsonRef& e, bool depth_scale_required) {
@@ -181,7 +185,7 @@ std::map<int, FrameCamera> ReadSceneCamera(const fs::path& path) {
 // ---- scene_gt.json -----------------------------------------------------------------------------
 
 void WriteSceneGt(const fs::path& path, const std::map<int, std::vector<GtPose>>& gt) {
-  WriteText(path, BopJsonObjectText(IdMembers(gt, [](const std::vector<GtPose>& poses) {
+  WriteText(path, IdObjectText(gt, [](const std::vector<GtPose>& poses) {
               json list = json::array();
               for (const GtPose& p : poses) {
                 list.push_back({{"cam_R_m2c", Mat3Json(p.cam_from_model.rotation)},
@@ -189,7 +193,7 @@ void WriteSceneGt(const fs::path& path, const std::map<int, std::vector<GtPose>>
                                 {"obj_id", p.obj_id}});
               }
               return list;
-            })));
+            }));
 }
 
 std::map<int, std::vector<GtPose>> ReadSceneGt(const fs::path& path) {
@@ -211,11 +215,11 @@ std::map<int, std::vector<GtPose>> ReadSceneGt(const fs::path& path) {
 // ---- scene_gt_info.json ------------------------------------------------------------------------
 
 void WriteSceneGtInfo(const fs::path& path, const std::map<int, std::vector<GtInfo>>& gt_info) {
-  WriteText(path, BopJsonObjectText(IdMembers(gt_info, [](const std::vector<GtInfo>& infos) {
+  WriteText(path, IdObjectText(gt_info, [](const std::vector<GtInfo>& infos) {
               json list = json::array();
               for (const GtInfo& g : infos) list.push_back(GtInfoJson(g));
               return list;
-            })));
+            }));
 }
 
 std::map<int, std::vector<GtInfo>> ReadSceneGtInfo(const fs::path& path) {
@@ -241,7 +245,7 @@ std::map<int, std::vector<GtInfo>> ReadSceneGtInfo(const fs::path& path) {
 // ---- models_info.json --------------------------------------------------------------------------
 
 void WriteModelsInfo(const fs::path& path, const std::map<int, ModelInfo>& models) {
-  WriteText(path, BopJsonObjectText(IdMembers(models, [](const ModelInfo& m) {
+  WriteText(path, IdObjectText(models, [](const ModelInfo& m) {
               json j{{"diameter", m.diameter * kMmPerM},
                      {"min_x", m.min.x() * kMmPerM},
                      {"min_y", m.min.y() * kMmPerM},
@@ -263,7 +267,7 @@ void WriteModelsInfo(const fs::path& path, const std::map<int, ModelInfo>& model
                 j["symmetries_continuous"] = list;
               }
               return j;
-            })));
+            }));
 }
 
 std::map<int, ModelInfo> ReadModelsInfo(const fs::path& path) {

@@ -44,7 +44,7 @@ void CheckShape(const fs::path& path, int width, int height, int channels, size_
 // through OpenCV: libpng's adaptive filter search costs more than the compression at low zlib
 // levels (640x480: ~2x faster at level 1). Every row uses filter type 2 (Up; the row above the
 // first counts as zeros), which suits depth maps; one IDAT chunk.
-std::string EncodePng16(const fs::path& path, const Image16& image, int level) {
+std::string Png16Bytes(const fs::path& path, const Image16& image, int level) {
   if (level < 0 || level > 9) Fail(path, "PNG compression level " + std::to_string(level) + ", expected 0..9");
   const size_t w = static_cast<size_t>(image.width), h = static_cast<size_t>(image.height), stride = 1 + 2 * w;
   std::vector<uint8_t> rows(stride * h);
@@ -121,10 +121,6 @@ std::string EncodeBytes(const fs::path& path, const char* ext, const cv::Mat& m,
   return std::string(reinterpret_cast<const char*>(buf.data()), buf.size());
 }
 
-void Encode(const fs::path& path, const char* ext, const cv::Mat& m, const std::vector<int>& params) {
-  WriteFileAtomic(path, EncodeBytes(path, ext, m, params));
-}
-
 cv::Mat Decode(const fs::path& path) {
   if (!fs::exists(path)) Fail(path, "file not found");
   const std::string bytes = ReadFileBytes(path);
@@ -197,13 +193,21 @@ class MemoryIStream : public Imf::IStream {
 }  // namespace
 
 void WritePng(const fs::path& path, const Image8& image, int compression) {
-  Encode(path, ".png", ToBgr(path, image, true), {cv::IMWRITE_PNG_COMPRESSION, compression});
+  WriteFileAtomic(path, EncodePng(image, compression, path.string()));
+}
+
+std::string EncodePng(const Image8& image, int compression, const std::string& what) {
+  return EncodeBytes(what, ".png", ToBgr(what, image, true), {cv::IMWRITE_PNG_COMPRESSION, compression});
 }
 
 void WritePng16(const fs::path& path, const Image16& image, int compression) {
-  CheckShape(path, image.width, image.height, image.channels, image.data.size());
-  if (image.channels != 1) Fail(path, "16-bit PNG must have 1 channel, got " + std::to_string(image.channels));
-  WriteFileAtomic(path, EncodePng16(path, image, compression));
+  WriteFileAtomic(path, EncodePng16(image, compression, path.string()));
+}
+
+std::string EncodePng16(const Image16& image, int compression, const std::string& what) {
+  CheckShape(what, image.width, image.height, image.channels, image.data.size());
+  if (image.channels != 1) Fail(what, "16-bit PNG must have 1 channel, got " + std::to_string(image.channels));
+  return Png16Bytes(what, image, compression);
 }
 
 void WriteJpeg(const fs::path& path, const Image8& image, int quality) {
@@ -215,9 +219,13 @@ std::string EncodeJpeg(const Image8& image, int quality, const std::string& what
 }
 
 void WriteMaskPng(const fs::path& path, const Image8& mask01, int compression) {
+  WriteFileAtomic(path, EncodeMaskPng(mask01, compression, path.string()));
+}
+
+std::string EncodeMaskPng(const Image8& mask01, int compression, const std::string& what) {
   Image8 out = mask01;
   for (auto& v : out.data) v = v ? 255 : 0;
-  WritePng(path, out, compression);
+  return EncodePng(out, compression, what);
 }
 
 Image8 ReadPng8(const fs::path& path) {
@@ -246,9 +254,14 @@ Image16 ReadPng16(const fs::path& path) {
 }
 
 void WriteExrDepth(const fs::path& path, const ImageF& depth) {
+  WriteFileAtomic(path, EncodeExrDepth(depth, path.string()));
+}
+
+std::string EncodeExrDepth(const ImageF& depth, const std::string& what) {
+  const fs::path path = what;
   CheckShape(path, depth.width, depth.height, depth.channels, depth.data.size());
   if (depth.channels != 1) Fail(path, "EXR depth must have 1 channel, got " + std::to_string(depth.channels));
-  MemoryOStream out(path.string());
+  MemoryOStream out(what);
   try {
     Imf::Header header(depth.width, depth.height);
     header.compression() = Imf::ZIP_COMPRESSION;
@@ -262,7 +275,7 @@ void WriteExrDepth(const fs::path& path, const ImageF& depth) {
   } catch (const std::exception& e) {
     Fail(path, std::string("EXR encoding failed: ") + e.what());
   }
-  WriteFileAtomic(path, out.data());
+  return out.data();
 }
 
 ImageF ReadExrDepth(const fs::path& path) {

@@ -12,6 +12,8 @@ namespace gtforge {
 
 // 8-bit PNG with 1 (grey), 3 (RGB) or 4 (RGBA) channels; zlib level 0..9 (deterministic output).
 void WritePng(const std::filesystem::path& path, const Image8& image, int compression = 3);
+// The bytes of that PNG file, in memory; `what` names the image in errors.
+std::string EncodePng(const Image8& image, int compression, const std::string& what);
 
 // Depth in metres -> uint16 in units of `unit_mm` millimetres (BOP depth_scale, ScanNet
 // depthShift): round(z_mm / unit_mm); 0 where there is no depth or the value does not fit.
@@ -21,8 +23,10 @@ Image16 QuantizeDepth(const ImageF& depth_m, double unit_mm);
 Image8 EncodeNormals8(const ImageF& normals);
 // 16-bit single-channel PNG (BOP depth), encoded here (filter Up on every row, zlib level 0..9).
 void WritePng16(const std::filesystem::path& path, const Image16& image, int compression = 3);
+std::string EncodePng16(const Image16& image, int compression, const std::string& what);
 // A 0/1 mask as a single-channel 0/255 PNG (BOP mask / mask_visib).
 void WriteMaskPng(const std::filesystem::path& path, const Image8& mask01, int compression = 1);
+std::string EncodeMaskPng(const Image8& mask01, int compression, const std::string& what);
 // 8-bit JPEG with 1 or 3 (RGB) channels; quality 0..100 (bop_toolkit uses 95).
 void WriteJpeg(const std::filesystem::path& path, const Image8& image, int quality = 95);
 // The bytes of that JPEG file, in memory (e.g. for a ScanNet .sens frame); `what` names it in errors.
@@ -35,6 +39,7 @@ Image16 ReadPng16(const std::filesystem::path& path);
 
 // Single-channel 32-bit float EXR with channel "Z" (ZIP compression, lossless).
 void WriteExrDepth(const std::filesystem::path& path, const ImageF& depth);
+std::string EncodeExrDepth(const ImageF& depth, const std::string& what);
 // Reads channel "Z" of an EXR (HALF or FLOAT); a file without "Z" is an error.
 ImageF ReadExrDepth(const std::filesystem::path& path);
 

@@ -50,7 +50,10 @@ struct Silhouette {
   long long count_all = 0;   // silhouette pixels on the whole canvas
   int min_x = 0, min_y = 0, max_x = -1, max_y = -1;  // canvas bounds in image pixel coords
 };
+// `first_hit` (optional): the instance map of the same camera over the full scene. A pixel whose
+// first hit there is an instance present in `single_object_scene` is known to be hit (the same
+// ray meets the same triangle), so its ray is not traced again; the result is the same.
 Silhouette RenderSilhouette(const RayScene& single_object_scene, const PinholeCamera& camera,
-                            const Rigid3& cam_from_world, int threads);
+                            const Rigid3& cam_from_world, int threads, const ImageI* first_hit = nullptr);
 
 }  // namespace gtforge

@@ -36,11 +36,12 @@ TEST(RenderDataset, MasksPartitionVisiblePixelsAndGtInfoMatchesBruteForce) {
   const SceneSpec spec = ParseSceneSpec(WriteSpec(dir, SmallSpec()));
   const DatasetGenerator gen(spec);
   const ScenePlan plan = gen.PlanScene(0);
-  const RayScene scene(gen.library(), plan.instances);
+  const SceneRays rays(gen.library(), plan);
+  const RayScene& scene = rays.all;
   const PinholeCamera& cam = spec.camera;
   const int W = cam.width, H = cam.height;
   for (int im = 0; im < spec.frames_per_scene; ++im) {
-    const RenderedFrame f = gen.Render(plan, scene, im, 2);
+    const RenderedFrame f = gen.Render(plan, rays, im, 2);
     ASSERT_EQ(f.masks_visib.size(), plan.annotated.size());
     // mask_visib are disjoint, and with the support plane and distractors they cover exactly
     // the pixels whose first hit is an annotated object.
@@ -121,10 +122,10 @@ TEST(RenderDataset, WritesBopLayoutThatReadsBackWithoutLoss) {
     const fs::path scene_dir = out / "train_pbr" / scene_name;
     const BopScene bop = ReadBopSceneFolder(scene_dir);
     const ScenePlan plan = gen.PlanScene(s);
-    const RayScene scene(gen.library(), plan.instances);
+    const SceneRays rays(gen.library(), plan);
     ASSERT_EQ(bop.gt.size(), 3u);
     for (int im = 0; im < 3; ++im) {
-      const RenderedFrame f = gen.Render(plan, scene, im, 1);
+      const RenderedFrame f = gen.Render(plan, rays, im, 1);
       ASSERT_EQ(bop.gt.at(im).size(), f.gt.size());
       for (size_t g = 0; g < f.gt.size(); ++g) {
         EXPECT_EQ(bop.gt.at(im)[g].obj_id, f.gt[g].obj_id);

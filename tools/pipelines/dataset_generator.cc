@@ -5,6 +5,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <memory>
 #include <stdexcept>
 
 #include "annotate/camera_views.h"
@@ -21,6 +22,8 @@
 #include "formats/sixd_io.h"
 #include "libdata/parallel.h"
 #include "libdata/random.h"
+#include "tools/pipelines/frame_files.h"
+#include "tools/pipelines/frame_writer.h"
 
 namespace gtforge {
 
@@ -140,17 +143,20 @@ FrameBuffers DatasetGenerator::RenderImages(const ScenePlan& plan, const RayScen
                      FrameRenderOptions(plan.scene_id, im_id, threads));
 }
 
-RenderedFrame DatasetGenerator::Render(const ScenePlan& plan, const RayScene& scene, int im_id,
+SceneRays::SceneRays(const MeshLibrary& library, const ScenePlan& plan) : all(library, plan.instances) {
+  for (const int inst : plan.annotated) alone.push_back(all.Only(inst));
+}
+
+RenderedFrame DatasetGenerator::Render(const ScenePlan& plan, const SceneRays& rays, int im_id,
                                        int threads) const {
   RenderedFrame f;
   const Rigid3& cam_from_world = plan.cam_from_world.at(im_id);
-  f.buffers = RenderImages(plan, scene, im_id, threads);
+  f.buffers = RenderImages(plan, rays.all, im_id, threads);
   f.camera = Camera(plan, im_id);
   f.gt = Poses(plan, im_id);
   for (size_t g = 0; g < plan.annotated.size(); ++g) {
-    const int inst = plan.annotated[g];
-    Silhouette full = RenderSilhouette(scene.Only(inst), spec_.camera, cam_from_world, threads);
-    Image8 visible = VisibleMask(f.buffers.instance, inst);
+    Silhouette full = RenderSilhouette(rays.alone.at(g), spec_.camera, cam_from_world, threads, &f.buffers.instance);
+    Image8 visible = VisibleMask(f.buffers.instance, plan.annotated[g]);
     f.gt_info.push_back(ComputeGtInfo(full, visible, f.buffers.depth));
     f.masks.push_back(std::move(full.mask));
     f.masks_visib.push_back(std::move(visible));
@@ -158,26 +164,17 @@ RenderedFrame DatasetGenerator::Render(const ScenePlan& plan, const RayScene& sc
   return f;
 }
 
-// Writes a frame's images (rgb, depth, masks and the optional extras), in parallel.
-void DatasetGenerator::WriteFrameImages(const DatasetPaths& paths, const fs::path& scene_dir, int im,
-                                        const RenderedFrame& f, const GeneratorOptions& o) const {
-  std::vector<std::function<void()>> writes;
-  writes.push_back([&] {
-    const fs::path p = paths.RgbPath(scene_dir, im, RgbExtension(o.rgb_format));
-    if (o.rgb_format == RgbFormat::kJpg) WriteJpeg(p, f.buffers.rgb, 95);
-    else WritePng(p, f.buffers.rgb, 1);
-  });
-  writes.push_back([&] { WritePng16(paths.DepthPath(scene_dir, im), QuantizeDepth(f.buffers.depth, spec_.depth_scale), 1); });
-  if (spec_.render.depth_exr)
-    writes.push_back([&] { WriteExrDepth(scene_dir / "depth_exr" / (paths.ImageStem(im) + ".exr"), f.buffers.depth); });
-  if (spec_.render.normals)
-    writes.push_back([&] { WritePng(scene_dir / "normal" / (paths.ImageStem(im) + ".png"), EncodeNormals8(f.buffers.normals), 1); });
-  for (size_t g = 0; g < f.masks.size(); ++g) {
-    const int gt_id = static_cast<int>(g);
-    writes.push_back([&, g, gt_id] { WriteMaskPng(paths.MaskPath(scene_dir, im, gt_id), f.masks[g]); });
-    writes.push_back([&, g, gt_id] { WriteMaskPng(paths.MaskVisibPath(scene_dir, im, gt_id), f.masks_visib[g]); });
+void DatasetGenerator::AddFrame(const ScenePlan& plan, int im, std::vector<GtInfo> gt_info, BopScene& bop,
+                                std::vector<TestTarget>& targets) const {
+  std::vector<GtPose> gt = Poses(plan, im);
+  std::map<int, int> visible_per_obj;
+  for (size_t g = 0; g < gt.size(); ++g) {
+    if (gt_info.at(g).visib_fract >= 0.1) ++visible_per_obj[gt[g].obj_id];
   }
-  ParallelFor(static_cast<int>(writes.size()), o.threads, [&](int i) { writes[i](); });
+  for (const auto& [obj_id, count] : visible_per_obj) targets.push_back({plan.scene_id, im, obj_id, count});
+  bop.camera[im] = Camera(plan, im);
+  bop.gt[im] = std::move(gt);
+  bop.gt_info[im] = std::move(gt_info);
 }
 
 GenerationSummary DatasetGenerator::Run(const GeneratorOptions& o, ProgressReporter& reporter) const {
@@ -195,49 +192,51 @@ GenerationSummary DatasetGenerator::Run(const GeneratorOptions& o, ProgressRepor
     throw std::runtime_error(o.output.string() + ": --resume: the spec or layout changed since the interrupted run "
                              "(its partial output is " + out.path().string() + "); use --overwrite to start again");
   WriteFileAtomic(fingerprint_file, RunFingerprint(spec_, o));
+  if (out.resumed()) RemoveStaleTempFiles(out.path());  // of writes a kill cut short
   const DatasetPaths paths(out.path(), o.layout);
   GenerationSummary summary;
   ProgressTask progress(reporter, "render", static_cast<long long>(spec_.num_scenes) * spec_.frames_per_scene);
   std::vector<TestTarget> targets;
+  int written = 0;  // frames of this run whose files and record are written (writer thread only)
+  auto frame_written = [&] {
+    progress.Advance();
+    if (o.stop_after_frames >= 0 && ++written >= o.stop_after_frames) {
+      std::fflush(nullptr);
+      std::_Exit(75);
+    }
+  };
+  // Encodes and writes frame i while frame i+1 renders; declared last, so that it stops first.
+  FrameWriter writer(o.threads, /*queued=*/1);
   for (const ScenePlan& plan : plans) {
-    const RayScene scene(library_, plan.instances);
-    summary.triangles = std::max(summary.triangles, scene.triangle_count());
-    BopScene bop;
-    bop.scene_id = plan.scene_id;
+    const SceneRays rays(library_, plan);
+    summary.triangles = std::max(summary.triangles, rays.all.triangle_count());
+    auto bop = std::make_shared<BopScene>();
+    bop->scene_id = plan.scene_id;
     const fs::path scene_dir = paths.SceneDir(spec_.split, plan.scene_id);
     for (int im = 0; im < spec_.frames_per_scene; ++im) {
       const fs::path record = partial / spec_.split / std::to_string(plan.scene_id) / (std::to_string(im) + ".json");
-      std::vector<GtPose> gt = Poses(plan, im);
       std::vector<GtInfo> gt_info;
       if (out.resumed() && fs::exists(record)) {
-        auto recorded = ReadSceneGtInfo(record);
-        gt_info = std::move(recorded.at(im));
+        gt_info = std::move(ReadSceneGtInfo(record).at(im));
         ++summary.frames_resumed;
+        progress.Advance();
       } else {
-        const RenderedFrame f = Render(plan, scene, im, o.threads);
-        WriteFrameImages(paths, scene_dir, im, f, o);
-        gt_info = f.gt_info;
-        WriteSceneGtInfo(record, {{im, gt_info}});  // the frame's scene_gt_info.json entry
+        auto f = std::make_shared<const RenderedFrame>(Render(plan, rays, im, o.threads));
+        gt_info = f->gt_info;
+        writer.Push({FrameImageFiles(paths, scene_dir, im, f, o.rgb_format, spec_.render, spec_.depth_scale),
+                     [record, im, gt_info, &frame_written] {
+                       WriteSceneGtInfo(record, {{im, gt_info}});  // the frame's scene_gt_info.json entry
+                       frame_written();
+                     }});
       }
-      std::map<int, int> visible_per_obj;
-      for (size_t g = 0; g < gt.size(); ++g) {
-        if (gt_info[g].visib_fract >= 0.1) ++visible_per_obj[gt[g].obj_id];
-      }
-      for (const auto& [obj_id, count] : visible_per_obj) targets.push_back({plan.scene_id, im, obj_id, count});
-      summary.annotations += static_cast<int>(gt.size());
-      bop.camera[im] = Camera(plan, im);
-      bop.gt[im] = std::move(gt);
-      bop.gt_info[im] = std::move(gt_info);
+      AddFrame(plan, im, std::move(gt_info), *bop, targets);
+      summary.annotations += static_cast<int>(plan.annotated.size());
       ++summary.frames;
-      progress.Advance();
-      if (o.stop_after_frames >= 0 && summary.frames - summary.frames_resumed >= o.stop_after_frames) {
-        std::fflush(nullptr);
-        std::_Exit(75);
-      }
     }
-    WriteSceneFiles(paths, scene_dir, bop);
+    writer.Push({{}, [paths, scene_dir, bop] { WriteSceneFiles(paths, scene_dir, *bop); }});
     ++summary.scenes;
   }
+  writer.Finish();
   progress.Finish();
   std::map<int, ModelInfo> infos;
   for (size_t i = 0; i < models_.size(); ++i) {

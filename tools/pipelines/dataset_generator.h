@@ -59,6 +59,14 @@ struct ScenePlan {
   std::vector<Rigid3> cam_from_world;   // per frame (im_id = index)
 };
 
+// The Embree scenes of one planned scene, built once for all of its frames: every instance, and
+// each annotated object alone (its unoccluded silhouette: mask/ and gt_info).
+struct SceneRays {
+  SceneRays(const MeshLibrary& library, const ScenePlan& plan);
+  RayScene all;
+  std::vector<RayScene> alone;  // per scene_gt entry (gt_id order)
+};
+
 struct RenderedFrame {
   FrameBuffers buffers;
   FrameCamera camera;
@@ -75,7 +83,7 @@ class DatasetGenerator {
   const MeshLibrary& library() const { return library_; }
   // Deterministic in (seed, scene_id).
   ScenePlan PlanScene(int scene_id) const;
-  RenderedFrame Render(const ScenePlan& plan, const RayScene& scene, int im_id, int threads) const;
+  RenderedFrame Render(const ScenePlan& plan, const SceneRays& rays, int im_id, int threads) const;
   // Only the frame's images (depth, instance, RGB and the spec's extras): no masks, no gt_info.
   FrameBuffers RenderImages(const ScenePlan& plan, const RayScene& scene, int im_id, int threads) const;
   // The whole job.
@@ -83,11 +91,12 @@ class DatasetGenerator {
   // scene_camera and scene_gt entries of a frame (no rendering needed).
   FrameCamera Camera(const ScenePlan& plan, int im_id) const;
   std::vector<GtPose> Poses(const ScenePlan& plan, int im_id) const;
+  // Adds a frame's scene_camera, scene_gt and scene_gt_info entries and its test targets.
+  void AddFrame(const ScenePlan& plan, int im_id, std::vector<GtInfo> gt_info, BopScene& scene,
+                std::vector<TestTarget>& targets) const;
 
  private:
   RenderOptions FrameRenderOptions(int scene_id, int im_id, int threads) const;
-  void WriteFrameImages(const DatasetPaths& paths, const std::filesystem::path& scene_dir, int im_id,
-                        const RenderedFrame& frame, const GeneratorOptions& options) const;
   SceneSpec spec_;
   std::vector<TriangleMesh> models_;       // centred, parallel to spec_.models
   std::vector<TriangleMesh> distractors_;  // parallel to spec_.distractors
