@@ -24,7 +24,8 @@ Image8 EncodeNormals8(const ImageF& normals);
 // 16-bit single-channel PNG (BOP depth), encoded here (filter Up on every row, zlib level 0..9).
 void WritePng16(const std::filesystem::path& path, const Image16& image, int compression = 3);
 std::string EncodePng16(const Image16& image, int compression, const std::string& what);
-// A 0/1 mask as a single-channel 0/255 PNG (BOP mask / mask_visib).
+// A 0/1 mask as a single-channel 8-bit 0/255 PNG (BOP mask / mask_visib), encoded here (filter Up
+// on every row, zlib level 0..9): what bop_toolkit's inout.load_im reads as 0/255.
 void WriteMaskPng(const std::filesystem::path& path, const Image8& mask01, int compression = 1);
 std::string EncodeMaskPng(const Image8& mask01, int compression, const std::string& what);
 // 8-bit JPEG with 1 or 3 (RGB) channels; quality 0..100 (bop_toolkit uses 95).

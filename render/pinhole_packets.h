@@ -27,21 +27,14 @@ struct WorldCamera {
   }
 };
 
-// Where in its pixel a ray starts: (0.5, 0.5) is the pixel centre; a ray through pixel x hits
-// image coordinate u = x + sample_x - 0.5 (the supersampling grid's formula, so samples agree
-// bit for bit with rays aimed one at a time).
-struct PixelSample {
-  double x = 0.5, y = 0.5;
-};
-
 // Traces the 4x4 block with top-left pixel (x0, y0) as one coherent rtcIntersect16; lanes outside
 // [x_end, y_end) and lanes whose bit is set in `skip` (bit i = lane i) are masked (valid[i] = 0).
 inline void TraceBlock(RTCScene scene, const WorldCamera& wc, int x0, int y0, int x_end, int y_end,
-                       RTCRayHit16& rh, int valid[16], unsigned skip = 0, PixelSample sample = {}) {
+                       RTCRayHit16& rh, int valid[16], unsigned skip = 0) {
   for (int i = 0; i < 16; ++i) {
     const int x = x0 + (i & 3), y = y0 + (i >> 2);
     valid[i] = (x < x_end && y < y_end && !(skip >> i & 1u)) ? -1 : 0;
-    const Eigen::Vector3f d = wc.Direction(x + sample.x - 0.5, y + sample.y - 0.5);
+    const Eigen::Vector3f d = wc.Direction(x, y);
     rh.ray.org_x[i] = wc.origin.x();
     rh.ray.org_y[i] = wc.origin.y();
     rh.ray.org_z[i] = wc.origin.z();

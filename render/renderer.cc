@@ -79,6 +79,21 @@ SurfacePoint Interpolate(const RayScene::Impl& s, const RayHit& hit, const Eigen
   return p;
 }
 
+Eigen::Vector3f Shade(const RayScene& scene, const RayHit& hit, const Eigen::Vector3f& origin,
+                      const Eigen::Vector3f& dir, const RenderOptions& opt) {
+  const SurfacePoint p = Interpolate(scene.impl(), hit, origin, dir);
+  float light = static_cast<float>(opt.ambient);
+  const Eigen::Vector3f lift = p.geometric_normal * (1e-4f + 1e-5f * hit.t);
+  for (const PointLight& l : opt.lights) {
+    const Eigen::Vector3f to_light = l.position.cast<float>() - p.position;
+    const float ndotl = p.shading_normal.dot(to_light.normalized());
+    if (ndotl <= 0 || p.geometric_normal.dot(to_light) <= 0) continue;
+    if (opt.shadows && scene.Occluded(p.position + lift, to_light, 0.f, 0.9999f)) continue;
+    light += static_cast<float>(l.intensity) * ndotl;
+  }
+  return p.albedo * light;
+}
+
 Eigen::Vector3f Background(const RenderOptions& opt, const PinholeCamera& cam, double u, double v) {
   if (!opt.background_image || opt.background_image->empty()) return opt.background;
   const Image8& bg = *opt.background_image;
@@ -89,96 +104,6 @@ Eigen::Vector3f Background(const RenderOptions& opt, const PinholeCamera& cam, d
 void StoreRgb(Image8& rgb, int x, int y, const Eigen::Vector3f& c) {
   for (int k = 0; k < 3; ++k) {
     rgb.at(x, y, k) = static_cast<uint8_t>(std::lround(std::clamp(c[k], 0.f, 1.f) * 255.f));
-  }
-}
-
-// Lambert colours of the lanes of a traced packet whose valid[i] is set (the background where
-// nothing is hit); each light's shadow rays go as one packet. Lane i is pixel
-// (x0 + i % 4, y0 + i / 4) at `sample`.
-void ShadeLanes(const RayScene& scene, const PinholeCamera& camera, const WorldCamera& wc, const RenderOptions& opt,
-                const RTCRayHit16& rh, const int valid[16], int x0, int y0, PixelSample sample,
-                Eigen::Vector3f color[16]) {
-  SurfacePoint p[16];
-  RayHit hit[16];
-  float light[16] = {};
-  for (int i = 0; i < 16; ++i) {
-    if (!valid[i]) continue;
-    hit[i] = LaneHit(rh, i);
-    if (hit[i].instance < 0) {
-      color[i] = Background(opt, camera, x0 + (i & 3) + sample.x - 0.5, y0 + (i >> 2) + sample.y - 0.5);
-      continue;
-    }
-    const Eigen::Vector3f dir(rh.ray.dir_x[i], rh.ray.dir_y[i], rh.ray.dir_z[i]);
-    p[i] = Interpolate(scene.impl(), hit[i], wc.origin, dir);
-    light[i] = static_cast<float>(opt.ambient);
-  }
-  for (const PointLight& l : opt.lights) {
-    const Eigen::Vector3f light_position = l.position.cast<float>();
-    alignas(64) RTCRay16 shadow;
-    alignas(64) int active[16];
-    float ndotl[16] = {};
-    bool any = false;
-    for (int i = 0; i < 16; ++i) {
-      active[i] = 0;
-      if (!valid[i] || hit[i].instance < 0) continue;
-      const Eigen::Vector3f to_light = light_position - p[i].position;
-      ndotl[i] = p[i].shading_normal.dot(to_light.normalized());
-      if (ndotl[i] <= 0 || p[i].geometric_normal.dot(to_light) <= 0) continue;
-      if (!opt.shadows) {
-        light[i] += static_cast<float>(l.intensity) * ndotl[i];
-        continue;
-      }
-      const Eigen::Vector3f origin = p[i].position + p[i].geometric_normal * (1e-4f + 1e-5f * hit[i].t);
-      CheckRay(origin, to_light, 0.f, 0.9999f, "shadow ray");
-      shadow.org_x[i] = origin.x();
-      shadow.org_y[i] = origin.y();
-      shadow.org_z[i] = origin.z();
-      shadow.dir_x[i] = to_light.x();
-      shadow.dir_y[i] = to_light.y();
-      shadow.dir_z[i] = to_light.z();
-      shadow.tnear[i] = 0.f;
-      shadow.tfar[i] = 0.9999f;
-      shadow.mask[i] = 0xFFFFFFFFu;
-      shadow.time[i] = 0.f;
-      shadow.flags[i] = 0;
-      active[i] = -1;
-      any = true;
-    }
-    if (!any) continue;
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    rtcOccluded16(active, scene.impl().scene.get(), &context, &shadow);
-    for (int i = 0; i < 16; ++i) {
-      if (active[i] && shadow.tfar[i] >= 0) light[i] += static_cast<float>(l.intensity) * ndotl[i];  // lit
-    }
-  }
-  for (int i = 0; i < 16; ++i) {
-    if (valid[i] && hit[i].instance >= 0) color[i] = p[i].albedo * light[i];
-  }
-}
-
-// The S x S RGB samples of each pixel of the 4x4 block at (x0, y0): sample (sx, sy) of all its
-// pixels is one packet; each pixel sums its samples in (sy, sx) order.
-void ShadeSupersampled(const RayScene& scene, const PinholeCamera& camera, const WorldCamera& wc,
-                       const RenderOptions& opt, int x0, int y0, int x_end, int y_end, Image8& rgb) {
-  const int S = opt.supersample;
-  alignas(64) RTCRayHit16 rh;
-  alignas(64) int valid[16];
-  Eigen::Vector3f sum[16], color[16];
-  for (auto& s : sum) s.setZero();
-  for (int sy = 0; sy < S; ++sy) {
-    for (int sx = 0; sx < S; ++sx) {
-      const PixelSample sample{(sx + 0.5) / S, (sy + 0.5) / S};
-      TraceBlock(scene.impl().scene.get(), wc, x0, y0, x_end, y_end, rh, valid, 0, sample);
-      ShadeLanes(scene, camera, wc, opt, rh, valid, x0, y0, sample, color);
-      for (int i = 0; i < 16; ++i) {
-        if (valid[i]) sum[i] += color[i];
-      }
-    }
-  }
-  for (int i = 0; i < 16; ++i) {
-    const int x = x0 + (i & 3), y = y0 + (i >> 2);
-    if (x < x_end && y < y_end) StoreRgb(rgb, x, y, sum[i] / float(S * S));
   }
 }
 
@@ -215,22 +140,31 @@ FrameBuffers RenderFrame(const RayScene& scene, const PinholeCamera& camera,
             out.depth.at(x, y) = hit.t;
             out.instance.at(x, y) = hit.instance;
           }
-          if (!opt.normals) continue;
+          if (!opt.rgb && !opt.normals) continue;
           const Eigen::Vector3f dir(rh.ray.dir_x[i], rh.ray.dir_y[i], rh.ray.dir_z[i]);
           if (opt.normals && hit.instance >= 0) {
             const Eigen::Vector3f n =
                 cam_from_world_r * Interpolate(scene.impl(), hit, wc.origin, dir).shading_normal;
             for (int k = 0; k < 3; ++k) out.normals.at(x, y, k) = n[k];
           }
-        }
-        if (opt.rgb && S == 1) {
-          Eigen::Vector3f color[16];
-          ShadeLanes(scene, camera, wc, opt, rh, valid, bx, by, PixelSample{}, color);
-          for (int i = 0; i < 16; ++i) {
-            if (valid[i]) StoreRgb(out.rgb, bx + (i & 3), by + (i >> 2), color[i]);
+          if (!opt.rgb) continue;
+          if (S == 1) {
+            StoreRgb(out.rgb, x, y,
+                     hit.instance >= 0 ? Shade(scene, hit, wc.origin, dir, opt)
+                                       : Background(opt, camera, x, y));
+            continue;
           }
-        } else if (opt.rgb) {
-          ShadeSupersampled(scene, camera, wc, opt, bx, by, x_end, y_end, out.rgb);
+          Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+          for (int sy = 0; sy < S; ++sy) {
+            for (int sx = 0; sx < S; ++sx) {
+              const double u = x + (sx + 0.5) / S - 0.5, v = y + (sy + 0.5) / S - 0.5;
+              const Eigen::Vector3f d = wc.Direction(u, v);
+              const RayHit h = scene.Intersect(wc.origin, d);
+              sum += h.instance >= 0 ? Shade(scene, h, wc.origin, d, opt)
+                                     : Background(opt, camera, u, v);
+            }
+          }
+          StoreRgb(out.rgb, x, y, sum / float(S * S));
         }
       }
     }

@@ -127,6 +127,24 @@ TEST(ImageIo, PngBytesMatchTheRecordedDigests) {
   EXPECT_EQ(Digest(ReadFileBytes(dir / "mask.png")), "3795d2394266a8e0");
 }
 
+// Masks are encoded by gtforge itself (filter Up, zlib); libpng (through OpenCV) must read them as
+// exactly 0/255, what bop_toolkit's inout.load_im returns. Any non-zero mask value means 255.
+TEST(ImageIo, MaskPngDecodesToExactly0And255ThroughLibpng) {
+  TempDir dir;
+  Image8 mask(97, 61, 1, 0);
+  for (int y = 0; y < mask.height; ++y)
+    for (int x = 0; x < mask.width; ++x) {
+      const int dx = x - 40, dy = y - 30;
+      mask.at(x, y) = dx * dx + dy * dy < 400 || (x * 7 + y * 3) % 11 == 0 ? static_cast<uint8_t>(1 + x % 3) : 0;
+    }
+  WriteMaskPng(dir / "mask.png", mask);
+  const Image8 back = ReadPng8(dir / "mask.png");
+  ASSERT_EQ(back.channels, 1);
+  ASSERT_EQ(back.width, mask.width);
+  ASSERT_EQ(back.height, mask.height);
+  for (size_t i = 0; i < mask.data.size(); ++i) ASSERT_EQ(back.data[i], mask.data[i] ? 255 : 0) << "pixel " << i;
+}
+
 TEST(ImageIo, JpegRoundTripIsClose) {
   TempDir dir;
   Image8 img(32, 32, 3);

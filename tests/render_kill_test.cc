@@ -94,8 +94,8 @@ void ExpectNothingPartial(const fs::path& staging, const std::map<std::string, s
       std::snprintf(scene_dir, sizeof(scene_dir), "train_pbr/%06d/", scene);
       std::snprintf(stem, sizeof(stem), "%06d", im);
       for (const auto& [path, _] : complete) {
-        if (path.rfind(scene_dir, 0) == 0 && path.find("/" + std::string(stem)) != std::string::npos &&
-            path.find(".png") != std::string::npos) {
+        const std::string file = fs::path(path).filename().string();
+        if (path.rfind(scene_dir, 0) == 0 && file.rfind(stem, 0) == 0 && fs::path(path).extension() == ".png") {
           EXPECT_TRUE(fs::exists(staging / path)) << rel << " is recorded but " << path << " is missing";
         }
       }
