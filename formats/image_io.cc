@@ -40,29 +40,15 @@ void CheckShape(const fs::path& path, int width, int height, int channels, size_
   }
 }
 
-// A 16-bit greyscale PNG (colour type 0, bit depth 16, no interlace), written here rather than
-// through OpenCV: libpng's adaptive filter search costs more than the compression at low zlib
-// levels (640x480: ~2x faster at level 1). Every row uses filter type 2 (Up; the row above the
-// first counts as zeros), which suits depth maps; one IDAT chunk.
-std::string Png16Bytes(const fs::path& path, const Image16& image, int level) {
+// A greyscale PNG (colour type 0, no interlace) of `h` scanlines, each led by its filter byte,
+// zlib-compressed at `level` with `strategy` into one IDAT chunk.
+std::string GreyPngFile(const fs::path& path, size_t w, size_t h, int bit_depth, const std::vector<uint8_t>& rows,
+                        int level, int strategy = Z_DEFAULT_STRATEGY) {
   if (level < 0 || level > 9) Fail(path, "PNG compression level " + std::to_string(level) + ", expected 0..9");
-  const size_t w = static_cast<size_t>(image.width), h = static_cast<size_t>(image.height), stride = 1 + 2 * w;
-  std::vector<uint8_t> rows(stride * h);
-  for (size_t y = 0; y < h; ++y) {
-    uint8_t* r = &rows[y * stride];
-    r[0] = 2;
-    const uint16_t* cur = &image.data[y * w];
-    const uint16_t* up = y > 0 ? cur - w : nullptr;
-    for (size_t x = 0; x < w; ++x) {
-      const uint16_t v = cur[x], u = up ? up[x] : 0;  // big-endian bytes, filtered bytewise
-      r[1 + 2 * x] = static_cast<uint8_t>((v >> 8) - (u >> 8));
-      r[2 + 2 * x] = static_cast<uint8_t>((v & 0xFF) - (u & 0xFF));
-    }
-  }
   z_stream z{};
-  if (deflateInit(&z, level) != Z_OK) Fail(path, "zlib deflateInit failed");
+  if (deflateInit2(&z, level, Z_DEFLATED, MAX_WBITS, 8, strategy) != Z_OK) Fail(path, "zlib deflateInit failed");
   std::string idat(deflateBound(&z, static_cast<uLong>(rows.size())), '\0');
-  z.next_in = rows.data();
+  z.next_in = const_cast<Bytef*>(rows.data());
   z.avail_in = static_cast<uInt>(rows.size());
   z.next_out = reinterpret_cast<Bytef*>(idat.data());
   z.avail_out = static_cast<uInt>(idat.size());
@@ -85,11 +71,52 @@ std::string Png16Bytes(const fs::path& path, const Image16& image, int level) {
   std::string ihdr;
   be32(ihdr, static_cast<uint32_t>(w));
   be32(ihdr, static_cast<uint32_t>(h));
-  ihdr += std::string("\x10\x00\x00\x00\x00", 5);  // bit depth 16, grey, deflate, filter method 0, no interlace
+  ihdr += static_cast<char>(bit_depth);
+  ihdr += std::string("\x00\x00\x00\x00", 4);  // grey, deflate, filter method 0, no interlace
   chunk("IHDR", ihdr);
   chunk("IDAT", idat);
   chunk("IEND", "");
   return out;
+}
+
+// A 16-bit greyscale PNG, written here rather than through OpenCV: libpng's adaptive filter
+// search costs more than the compression at low zlib levels (640x480: ~2x faster at level 1).
+// Every row uses filter type 2 (Up; the row above the first counts as zeros), which suits depth
+// maps.
+std::string Png16Bytes(const fs::path& path, const Image16& image, int level) {
+  const size_t w = static_cast<size_t>(image.width), h = static_cast<size_t>(image.height), stride = 1 + 2 * w;
+  std::vector<uint8_t> rows(stride * h);
+  for (size_t y = 0; y < h; ++y) {
+    uint8_t* r = &rows[y * stride];
+    r[0] = 2;
+    const uint16_t* cur = &image.data[y * w];
+    const uint16_t* up = y > 0 ? cur - w : nullptr;
+    for (size_t x = 0; x < w; ++x) {
+      const uint16_t v = cur[x], u = up ? up[x] : 0;  // big-endian bytes, filtered bytewise
+      r[1 + 2 * x] = static_cast<uint8_t>((v >> 8) - (u >> 8));
+      r[2 + 2 * x] = static_cast<uint8_t>((v & 0xFF) - (u & 0xFF));
+    }
+  }
+  return GreyPngFile(path, w, h, 16, rows, level);
+}
+
+// An 8-bit 0/255 greyscale PNG of a 0/1 mask, written here for the same reason (a frame has two
+// per object): filter Up on every row, so rows equal to the one above are all zeros, and zlib's
+// run-length strategy (as OpenCV's PNG default).
+std::string MaskPngBytes(const fs::path& path, const Image8& mask01, int level) {
+  const size_t w = static_cast<size_t>(mask01.width), h = static_cast<size_t>(mask01.height), stride = 1 + w;
+  std::vector<uint8_t> rows(stride * h);
+  for (size_t y = 0; y < h; ++y) {
+    uint8_t* r = &rows[y * stride];
+    r[0] = 2;
+    const uint8_t* cur = &mask01.data[y * w];
+    const uint8_t* up = y > 0 ? cur - w : nullptr;
+    for (size_t x = 0; x < w; ++x) {
+      const uint8_t v = cur[x] ? 255 : 0, u = up && up[x] ? 255 : 0;
+      r[1 + x] = static_cast<uint8_t>(v - u);
+    }
+  }
+  return GreyPngFile(path, w, h, 8, rows, level, Z_RLE);  // runs of zeros: RLE is fast and as small
 }
 
 // An OpenCV header over `image`'s data converted to BGR(A) order (copied when converted).
@@ -223,9 +250,9 @@ void WriteMaskPng(const fs::path& path, const Image8& mask01, int compression) {
 }
 
 std::string EncodeMaskPng(const Image8& mask01, int compression, const std::string& what) {
-  Image8 out = mask01;
-  for (auto& v : out.data) v = v ? 255 : 0;
-  return EncodePng(out, compression, what);
+  CheckShape(what, mask01.width, mask01.height, mask01.channels, mask01.data.size());
+  if (mask01.channels != 1) Fail(what, "a mask must have 1 channel, got " + std::to_string(mask01.channels));
+  return MaskPngBytes(what, mask01, compression);
 }
 
 Image8 ReadPng8(const fs::path& path) {

@@ -124,7 +124,7 @@ TEST(ImageIo, PngBytesMatchTheRecordedDigests) {
   WriteMaskPng(dir / "mask.png", mask);
   EXPECT_EQ(Digest(ReadFileBytes(dir / "rgb.png")), "947ab84dc627dbcd");
   EXPECT_EQ(Digest(ReadFileBytes(dir / "depth.png")), "3bdbfa13103c8567");
-  EXPECT_EQ(Digest(ReadFileBytes(dir / "mask.png")), "3795d2394266a8e0");
+  EXPECT_EQ(Digest(ReadFileBytes(dir / "mask.png")), "a3a0b08c93601731");  // own encoder (filter Up, Z_RLE)
 }
 
 // Masks are encoded by gtforge itself (filter Up, zlib); libpng (through OpenCV) must read them as
