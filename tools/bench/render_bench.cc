@@ -99,9 +99,10 @@ void PrintPeakRss(const RenderBenchArgs& a) {
   if (a.rss_frames.empty()) return;
   std::printf("peak RSS (VmHWM of a child process rendering one scene of N frames, every file written):\n");
   std::vector<long> rss;
+  const fs::path self = fs::read_symlink("/proc/self/exe");  // this binary (the shell's own is /proc/self/exe there)
   for (const int n : a.rss_frames) {
-    const std::string cmd = "/proc/self/exe bench render --spec '" + a.spec + "' -j " + std::to_string(a.threads) +
-                            " --rss-child " + std::to_string(n);
+    const std::string cmd = "'" + self.string() + "' bench render --spec '" + a.spec + "' -j " +
+                            std::to_string(a.threads) + " --rss-child " + std::to_string(n);
     FILE* pipe = popen(cmd.c_str(), "r");
     long kib = -1;
     double fps = 0;
@@ -185,6 +186,7 @@ void AddRenderBench(CLI::App& bench, int& exit_code) {
       ->check(CLI::PositiveNumber);
   render->add_option("--rss-frames", args->rss_frames,
                      "frame counts whose peak RSS is measured, one child process each (none: --rss-frames 0)")
+      ->delimiter(',')
       ->check(CLI::NonNegativeNumber);
   render->add_flag("--heavy", args->heavy, "also measure a heavier scene: 20 objects, 1M triangles, 1280x960");
   render->add_option("--heavy-frames", args->heavy_frames, "frames written for the heavy scene's frames/s")
