@@ -28,12 +28,12 @@ struct WorldCamera {
 };
 
 // Traces the 4x4 block with top-left pixel (x0, y0) as one coherent rtcIntersect16; lanes outside
-// [x_end, y_end) are masked (valid[i] = 0).
+// [x_end, y_end) and lanes whose bit is set in `skip` (bit i = lane i) are masked (valid[i] = 0).
 inline void TraceBlock(RTCScene scene, const WorldCamera& wc, int x0, int y0, int x_end, int y_end,
-                       RTCRayHit16& rh, int valid[16]) {
+                       RTCRayHit16& rh, int valid[16], unsigned skip = 0) {
   for (int i = 0; i < 16; ++i) {
     const int x = x0 + (i & 3), y = y0 + (i >> 2);
-    valid[i] = (x < x_end && y < y_end) ? -1 : 0;
+    valid[i] = (x < x_end && y < y_end && !(skip >> i & 1u)) ? -1 : 0;
     const Eigen::Vector3f d = wc.Direction(x, y);
     rh.ray.org_x[i] = wc.origin.x();
     rh.ray.org_y[i] = wc.origin.y();

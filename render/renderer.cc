@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "libdata/parallel.h"
 #include "render/pinhole_packets.h"
@@ -172,9 +174,19 @@ FrameBuffers RenderFrame(const RayScene& scene, const PinholeCamera& camera,
 }
 
 Silhouette RenderSilhouette(const RayScene& scene, const PinholeCamera& camera,
-                            const Rigid3& cam_from_world, int threads) {
+                            const Rigid3& cam_from_world, int threads, const ImageI* first_hit) {
   camera.Check();
   const int W = camera.width, H = camera.height;
+  if (first_hit && (first_hit->width != W || first_hit->height != H))
+    throw std::invalid_argument("RenderSilhouette: first-hit map is " + std::to_string(first_hit->width) + "x" +
+                                std::to_string(first_hit->height) + ", camera " + std::to_string(W) + "x" +
+                                std::to_string(H));
+  const std::vector<bool>& enabled = scene.impl().enabled;
+  auto known_hit = [&](int x, int y) {  // the full scene's first hit is one of this scene's instances
+    if (!first_hit || x < 0 || x >= W || y < 0 || y >= H) return false;
+    const int inst = first_hit->at(x, y);
+    return inst >= 0 && (enabled.empty() || (static_cast<size_t>(inst) < enabled.size() && enabled[inst]));
+  };
   CheckCameraRays(camera, cam_from_world, -W - 0.5, 2 * W - 0.5, -H - 0.5, 2 * H - 0.5);  // the 3W x 3H canvas
   // Canvas bounds [x_lo, x_hi) x [y_lo, y_hi), shrunk to the projected bbox of the vertices
   // when the whole object is in front of the camera.
@@ -224,18 +236,30 @@ Silhouette RenderSilhouette(const RayScene& scene, const PinholeCamera& camera,
     alignas(64) RTCRayHit16 rh;
     alignas(64) int valid[16];
     TileStats& st = stats[tile];
+    auto add = [&](int x, int y) {
+      ++st.count;
+      st.min_x = std::min(st.min_x, x);
+      st.max_x = std::max(st.max_x, x);
+      st.min_y = std::min(st.min_y, y);
+      st.max_y = std::max(st.max_y, y);
+      if (x >= 0 && x < W && y >= 0 && y < H) out.mask.at(x, y) = 1;
+    };
     for (int by = ty; by < y_end; by += 4) {
       for (int bx = tx; bx < x_end; bx += 4) {
-        TraceBlock(rtc_scene, wc, bx, by, x_end, y_end, rh, valid);
+        unsigned known = 0, in_range = 0;
         for (int i = 0; i < 16; ++i) {
-          if (!valid[i] || rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) continue;
           const int x = bx + (i & 3), y = by + (i >> 2);
-          ++st.count;
-          st.min_x = std::min(st.min_x, x);
-          st.max_x = std::max(st.max_x, x);
-          st.min_y = std::min(st.min_y, y);
-          st.max_y = std::max(st.max_y, y);
-          if (x >= 0 && x < W && y >= 0 && y < H) out.mask.at(x, y) = 1;
+          if (x >= x_end || y >= y_end) continue;
+          in_range |= 1u << i;
+          if (known_hit(x, y)) {
+            known |= 1u << i;
+            add(x, y);
+          }
+        }
+        if (known == in_range) continue;  // every ray of the block is known to hit
+        TraceBlock(rtc_scene, wc, bx, by, x_end, y_end, rh, valid, known);
+        for (int i = 0; i < 16; ++i) {
+          if (valid[i] && rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) add(bx + (i & 3), by + (i >> 2));
         }
       }
     }
