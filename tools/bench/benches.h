@@ -33,5 +33,8 @@ void AddArucoBench(CLI::App& bench, int& exit_code);
 // codecs: gtforge's own codecs against the Debian library made for each: the 16-bit PNG encoder
 // vs libspng and OpenCV (libpng), the PLY reader vs assimp, NPY vs one fwrite/fread.
 void AddCodecsBench(CLI::App& bench, int& exit_code);
+// validate: frames validated/s (every check, GT re-rendered) against the render pass of the same
+// frames in the same run.
+void AddValidateBench(CLI::App& bench, int& exit_code);
 
 }  // namespace gtforge

@@ -44,6 +44,7 @@ int RunCli(int argc, char** argv) {
   AddExportCommand(app, exit_code);
   AddBoxesCommand(app, exit_code);
   AddArucoCommand(app, exit_code);
+  AddValidateCommand(app, exit_code);
   AddBenchCommand(app, exit_code);
   try {
     app.parse(argc, argv);

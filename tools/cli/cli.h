@@ -32,5 +32,6 @@ void AddBoxesCommand(CLI::App& app, int& exit_code);
 // `scannet images` under the `scannet` command (AddScannetCommand calls it).
 void AddScannetImagesCommand(CLI::App& scannet, int& exit_code);
 void AddArucoCommand(CLI::App& app, int& exit_code);
+void AddValidateCommand(CLI::App& app, int& exit_code);
 
 }  // namespace gtforge

@@ -11,6 +11,7 @@
 #include "annotate/gt_info.h"
 #include "annotate/model_info.h"
 #include "annotate/placement.h"
+#include "annotate/test_targets.h"
 #include "formats/atomic_file.h"
 #include "formats/bop_io.h"
 #include "formats/dataset_paths.h"
@@ -219,11 +220,7 @@ GenerationSummary DatasetGenerator::Run(const GeneratorOptions& o, ProgressRepor
         gt_info = f.gt_info;
         WriteSceneGtInfo(record, {{im, gt_info}});  // the frame's scene_gt_info.json entry
       }
-      std::map<int, int> visible_per_obj;
-      for (size_t g = 0; g < gt.size(); ++g) {
-        if (gt_info[g].visib_fract >= 0.1) ++visible_per_obj[gt[g].obj_id];
-      }
-      for (const auto& [obj_id, count] : visible_per_obj) targets.push_back({plan.scene_id, im, obj_id, count});
+      for (const TestTarget& t : TestTargetsOfImage(plan.scene_id, im, gt, gt_info)) targets.push_back(t);
       summary.annotations += static_cast<int>(gt.size());
       bop.camera[im] = Camera(plan, im);
       bop.gt[im] = std::move(gt);

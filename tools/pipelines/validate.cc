@@ -1,0 +1,104 @@
+#include "tools/pipelines/validate.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "formats/atomic_file.h"
+#include "formats/output_folder.h"
+#include "tools/pipelines/validate_bop.h"
+#include "tools/pipelines/validate_html.h"
+
+namespace gtforge {
+
+namespace fs = std::filesystem;
+
+const std::vector<std::string>& ValidateKinds() {
+  static const std::vector<std::string> kinds = {"auto", "bop", "sixd", "scannet-votenet", "scannet-mmdet3d",
+                                                 "posed-images", "fruxel"};
+  return kinds;
+}
+
+namespace {
+
+// The first entry of `dir` (recursively to `depth` levels) whose name satisfies `match`.
+template <typename Match>
+std::optional<fs::path> FindEntry(const fs::path& dir, int depth, Match&& match) {
+  std::error_code ec;
+  std::vector<fs::path> entries;
+  for (const auto& e : fs::directory_iterator(dir, ec)) entries.push_back(e.path());
+  std::sort(entries.begin(), entries.end());
+  for (const fs::path& p : entries)
+    if (match(p)) return p;
+  if (depth > 0)
+    for (const fs::path& p : entries)
+      if (fs::is_directory(p))
+        if (auto hit = FindEntry(p, depth - 1, match)) return hit;
+  return std::nullopt;
+}
+
+bool EndsWith(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+}  // namespace
+
+DetectedKind DetectDatasetKind(const fs::path& dataset) {
+  if (!fs::is_directory(dataset)) throw std::runtime_error(dataset.string() + ": not a folder");
+  auto rel = [&](const fs::path& p) { return p.lexically_relative(dataset).generic_string(); };
+  auto named = [](const std::string& name) { return [name](const fs::path& p) { return p.filename() == name; }; };
+  if (auto gt = FindEntry(dataset, 2, named("scene_gt.json")))
+    return {"bop", (fs::exists(dataset / "camera.json") ? "camera.json and " : "") + rel(*gt)};
+  if (fs::exists(dataset / "camera.json")) return {"bop", "camera.json"};
+  if (auto gt = FindEntry(dataset, 2, named("gt.yml"))) return {"sixd", rel(*gt)};
+  if (fs::exists(dataset / "camera.yml")) return {"sixd", "camera.yml"};
+  if (auto m = FindEntry(dataset, 0, [](const fs::path& p) { return EndsWith(p.filename().string(), "_axis_align_matrix.npy"); }))
+    return {"scannet-mmdet3d", rel(*m)};
+  if (auto v = FindEntry(dataset, 0, [](const fs::path& p) { return EndsWith(p.filename().string(), "_vert.npy"); }))
+    return {"scannet-votenet", rel(*v)};
+  if (auto i = FindEntry(dataset, 2, named("intrinsic.txt"))) return {"posed-images", rel(*i)};
+  if (fs::is_directory(dataset / "FruxelModels")) return {"fruxel", "FruxelModels/"};
+  if (auto f = FindEntry(dataset, 3, named("scene_fruxel.json"))) return {"fruxel", rel(*f)};
+  throw std::runtime_error(dataset.string() +
+                           ": not a dataset gtforge knows (no scene_gt.json, camera.json, gt.yml, *_vert.npy, "
+                           "intrinsic.txt, FruxelModels/ or scene_fruxel.json); name it with --kind");
+}
+
+void CheckValidateOptions(const ValidateOptions& o) {
+  if (std::find(ValidateKinds().begin(), ValidateKinds().end(), o.kind) == ValidateKinds().end())
+    throw std::invalid_argument("--kind: unknown kind \"" + o.kind + "\"");
+  if (!(o.depth_tolerance_mm > 0)) throw std::invalid_argument("--depth-tolerance: expected a number > 0 (mm)");
+  if (!(o.depth_bias_mm > 0)) throw std::invalid_argument("--depth-bias: expected a number > 0 (mm)");
+  if (!(o.min_depth_share >= 0 && o.min_depth_share <= 1)) throw std::invalid_argument("--min-depth-share: expected 0..1");
+  if (!(o.min_mask_iou >= 0 && o.min_mask_iou <= 1)) throw std::invalid_argument("--min-iou: expected 0..1");
+  if (o.every < 1) throw std::invalid_argument("--every: expected a number >= 1");
+  if (o.max_frames < -1 || o.max_frames == 0) throw std::invalid_argument("--max-frames: expected a number >= 1");
+  if (o.fix && (o.every != 1 || o.max_frames >= 0))
+    throw std::invalid_argument("--fix needs the full pass (it rewrites whole files): drop --every / --max-frames");
+}
+
+ValidationReport RunValidate(const ValidateOptions& o, ProgressReporter& progress) {
+  CheckValidateOptions(o);
+  if (!o.report_dir.empty()) CheckFolderWritable(o.report_dir, o.overwrite);
+  DetectedKind kind{o.kind, "--kind " + o.kind};
+  if (o.kind == "auto") kind = DetectDatasetKind(o.dataset);
+  if (kind.kind != "bop")
+    throw std::runtime_error(o.dataset.string() + ": detected " + kind.kind + " (" + kind.because +
+                             "); gtforge validate checks only bop datasets so far (issue 10: " + kind.kind +
+                             " is not implemented yet)");
+  BopReportPictures pictures;
+  ValidationReport report = RunValidateBop(o, progress, o.report_dir.empty() ? nullptr : &pictures);
+  report.path = o.dataset.string();
+  report.detection = kind.because;
+  report.settings = {{"depth_tolerance_mm", o.depth_tolerance_mm}, {"depth_bias_mm", o.depth_bias_mm},
+                     {"min_depth_share", o.min_depth_share}, {"min_iou", o.min_mask_iou},
+                     {"every", o.every}, {"max_frames", o.max_frames}, {"fix", o.fix}};
+  if (!o.report_dir.empty()) {
+    StagedFolder out(o.report_dir, {o.overwrite});
+    WriteFileAtomic(out.path() / "report.json", ReportJson(report).dump(2) + "\n");
+    WriteFileAtomic(out.path() / "report.html", ValidationReportHtml(report, pictures));
+    out.Commit();
+  }
+  return report;
+}
+
+}  // namespace gtforge

@@ -1,0 +1,363 @@
+// validate, BOP part 1: the annotation files (layout, schema, ids, rotation, intrinsics,
+// depth_scale), read with formats/bop_io.h's readers; a file that does not read is a schema
+// finding and the checks that need it are skipped for its scene.
+#include <algorithm>
+#include <regex>
+#include <set>
+#include <stdexcept>
+
+#include "formats/bop_io.h"
+#include "formats/dataset_paths.h"
+#include "formats/json_reader.h"
+#include "libdata/bop_checks.h"
+#include "tools/pipelines/validate_bop.h"
+
+namespace gtforge {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string RelPath(const BopOnDisk& d, const fs::path& p) { return p.lexically_relative(d.root).generic_string(); }
+
+Finding MakeFinding(const std::string& check, const std::string& file, const std::string& message, Severity severity) {
+  Finding f;
+  f.check = check;
+  f.file = file;
+  f.message = message;
+  f.severity = severity;
+  return f;
+}
+
+namespace {
+
+const std::vector<std::string> kCameraKeys = {"cx", "cy", "depth_scale", "fx", "fy", "height", "width"};
+const std::vector<std::string> kSceneCameraKeys = {"cam_K", "cam_R_w2c", "cam_t_w2c", "depth_scale"};
+const std::vector<std::string> kSceneGtKeys = {"cam_R_m2c", "cam_t_m2c", "obj_id"};
+const std::vector<std::string> kGtInfoKeys = {"bbox_obj",       "bbox_visib",     "px_count_all",
+                                              "px_count_valid", "px_count_visib", "visib_fract"};
+const std::vector<std::string> kModelsInfoKeys = {"diameter", "min_x", "min_y", "min_z", "size_x", "size_y",
+                                                  "size_z", "symmetries_continuous", "symmetries_discrete"};
+const std::vector<std::string> kTestTargetKeys = {"im_id", "inst_count", "obj_id", "scene_id"};
+
+std::vector<fs::path> SortedDirs(const fs::path& dir) {
+  std::vector<fs::path> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.is_directory()) out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::set<std::string> FileNames(const fs::path& dir) {
+  std::set<std::string> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.is_regular_file()) out.insert(e.path().filename().string());
+  return out;
+}
+
+bool IsNumber(const std::string& s) {
+  return !s.empty() && s.size() <= 9 && s.find_first_not_of("0123456789") == std::string::npos;
+}
+
+// The shape of a BOP JSON file, for the unknown-key scan.
+enum class Shape { kObject, kPerId, kPerIdList, kList };
+
+// One warning per unknown key of the file's entries, with how many entries have it.
+void WarnUnknownKeys(const json& doc, Shape shape, const std::vector<std::string>& allowed, const std::string& file,
+                     FindingSink& sink) {
+  std::map<std::string, int> unknown;
+  auto scan = [&](const json& entry) {
+    if (!entry.is_object()) return;
+    for (const auto& [k, v] : entry.items())
+      if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) ++unknown[k];
+  };
+  if (shape == Shape::kObject) scan(doc);
+  else if (shape == Shape::kList && doc.is_array()) for (const json& e : doc) scan(e);
+  else if (doc.is_object()) {
+    for (const auto& [id, v] : doc.items()) {
+      if (shape == Shape::kPerId) scan(v);
+      else if (v.is_array()) for (const json& e : v) scan(e);
+    }
+  }
+  for (const auto& [k, n] : unknown) {
+    Finding f = MakeFinding("schema", file, "unknown key \"" + k + "\" in " + std::to_string(n) + " entr" +
+                                                (n == 1 ? "y" : "ies") + " (" + UnknownKeyMessage(k, allowed) + ")",
+                            Severity::kWarning);
+    f.numbers = {{"key", k}, {"entries", n}};
+    sink.Add(std::move(f));
+  }
+}
+
+// Parses a JSON file for the unknown-key scan; a syntax error or a duplicate key is a schema
+// finding (and nullopt).
+std::optional<json> ParseForSchema(const BopOnDisk& d, const fs::path& path, FindingSink& sink) {
+  sink.Items("schema");
+  try {
+    return ParseJsonFile(path);
+  } catch (const std::exception& e) {
+    sink.Add(MakeFinding("schema", RelPath(d, path), e.what()));
+    return std::nullopt;
+  }
+}
+
+// Runs a bop_io reader; its exception is a schema finding.
+template <typename Fn>
+bool ReadOrReport(const BopOnDisk& d, const fs::path& path, FindingSink& sink, Fn&& read) {
+  try {
+    read();
+    return true;
+  } catch (const std::exception& e) {
+    sink.Add(MakeFinding("schema", RelPath(d, path), e.what()));
+    return false;
+  }
+}
+
+void CheckRotation(const Eigen::Matrix3d& r, const std::string& file, const std::string& field, int scene, int im, int gt,
+                   int obj, FindingSink& sink) {
+  sink.Items("rotation");
+  const double err = RotationError(r);
+  sink.Observe("rotation", err, "max|R^T R - I| + |det - 1| = " + FormatDouble(err));
+  const std::string problem = RotationProblem(r);
+  if (problem.empty()) return;
+  Finding f = MakeFinding("rotation", file, field + ": " + problem);
+  f.scene_id = scene, f.im_id = im, f.gt_id = gt, f.obj_id = obj;
+  f.numbers = {{"error", err}, {"det", r.determinant()}};
+  sink.Add(std::move(f));
+}
+
+void CheckIntrinsics(const Eigen::Matrix3d& k, int width, int height, const std::string& file, int scene, int im,
+                     FindingSink& sink) {
+  sink.Items("intrinsics");
+  const std::string problem = IntrinsicsProblem(k, width, height);
+  if (problem.empty()) return;
+  Finding f = MakeFinding("intrinsics", file, problem);
+  f.scene_id = scene, f.im_id = im;
+  f.numbers = {{"fx", k(0, 0)}, {"fy", k(1, 1)}, {"cx", k(0, 2)}, {"cy", k(1, 2)}, {"skew", k(0, 1)}};
+  sink.Add(std::move(f));
+}
+
+// scene_camera.json entry by entry, so one bad entry does not hide the others.
+void ReadSceneCameraFile(const BopOnDisk& d, BopSceneOnDisk& s, const fs::path& path, FindingSink& sink) {
+  const std::optional<json> doc = ParseForSchema(d, path, sink);
+  if (!doc) return;
+  const std::string file = RelPath(d, path);
+  WarnUnknownKeys(*doc, Shape::kPerId, kSceneCameraKeys, file, sink);
+  const JsonRef root(*doc, path.string());
+  ReadOrReport(d, path, sink, [&] { root.ExpectObject(); });
+  if (!doc->is_object()) return;
+  for (const auto& [key, entry] : root.Items()) {
+    int im_id = -1;
+    if (!ReadOrReport(d, path, sink, [&] { im_id = ParseIdKey(root, key, "im_id"); })) continue;
+    sink.Items("depth_scale");
+    if (entry.value().is_object() && !entry.value().contains("depth_scale")) {
+      Finding f = MakeFinding("depth_scale", file, "\"" + key + "\": no depth_scale (depth_mm = value * depth_scale)");
+      f.scene_id = s.scene_id, f.im_id = im_id;
+      sink.Add(std::move(f));
+    }
+    ReadOrReport(d, path, sink, [&] { s.camera[im_id] = ReadFrameCamera(entry, /*depth_scale_required=*/false); });
+  }
+  const int W = d.camera ? d.camera->camera.width : 1 << 20, H = d.camera ? d.camera->camera.height : 1 << 20;
+  for (const auto& [im_id, cam] : s.camera) {
+    CheckIntrinsics(cam.K, W, H, file, s.scene_id, im_id, sink);
+    if (cam.cam_from_world)
+      CheckRotation(cam.cam_from_world->rotation, file, "\"" + std::to_string(im_id) + "\".cam_R_w2c", s.scene_id, im_id,
+                    -1, -1, sink);
+  }
+}
+
+Finding IdFinding(const std::string& file, const BopSceneOnDisk& s, int im_id, const std::string& message,
+                  Severity severity = Severity::kError) {
+  Finding f = MakeFinding("ids", file, message, severity);
+  f.scene_id = s.scene_id, f.im_id = im_id;
+  return f;
+}
+
+// Ids across scene_gt, scene_gt_info, scene_camera, the image files and the masks of a scene.
+void CheckSceneIds(const BopOnDisk& d, BopSceneOnDisk& s, const std::set<int>& known_objects, FindingSink& sink) {
+  const DatasetPaths paths(d.root, DatasetLayout::kBop);
+  const std::string gt_file = RelPath(d, paths.SceneGtPath(s.dir)), cam_file = RelPath(d, paths.SceneCameraPath(s.dir));
+  const std::string info_file = RelPath(d, paths.SceneGtInfoPath(s.dir));
+  const std::set<std::string> rgb = FileNames(s.dir / "rgb"), depth = FileNames(s.dir / "depth"),
+                              mask = FileNames(s.dir / "mask"), visib = FileNames(s.dir / "mask_visib");
+  s.has_depth = fs::is_directory(s.dir / "depth");
+  s.has_masks = fs::is_directory(s.dir / "mask") && fs::is_directory(s.dir / "mask_visib");
+  std::set<std::string> expected_rgb, expected_masks;
+  for (const auto& [im_id, poses] : s.gt) {
+    sink.Items("ids");
+    const std::string stem = paths.ImageStem(im_id);
+    if (!s.camera.count(im_id))
+      sink.Add(IdFinding(cam_file, s, im_id, "no entry for im_id " + std::to_string(im_id) + " of " + gt_file));
+    if (s.gt_info) {
+      auto it = s.gt_info->find(im_id);
+      if (it == s.gt_info->end())
+        sink.Add(IdFinding(info_file, s, im_id, "no entry for im_id " + std::to_string(im_id) + " of " + gt_file));
+      else if (it->second.size() != poses.size())
+        sink.Add(IdFinding(info_file, s, im_id, "\"" + std::to_string(im_id) + "\" has " + std::to_string(it->second.size()) +
+                                                    " entries, " + gt_file + " has " + std::to_string(poses.size())));
+    }
+    if (rgb.count(stem + ".png")) s.rgb_ext[im_id] = "png";
+    else if (rgb.count(stem + ".jpg")) s.rgb_ext[im_id] = "jpg";
+    else
+      sink.Add(IdFinding(RelPath(d, s.dir / "rgb" / (stem + ".png")), s, im_id,
+                         "missing: im_id " + std::to_string(im_id) + " of " + gt_file + " has no rgb image (.png or .jpg)"));
+    expected_rgb.insert(stem + ".png"), expected_rgb.insert(stem + ".jpg");
+    if (s.has_depth && !depth.count(stem + ".png"))
+      sink.Add(IdFinding(RelPath(d, paths.DepthPath(s.dir, im_id)), s, im_id,
+                         "missing: im_id " + std::to_string(im_id) + " of " + gt_file + " has no depth image"));
+    for (size_t g = 0; g < poses.size(); ++g) {
+      const int gt_id = static_cast<int>(g);
+      if (!known_objects.count(poses[g].obj_id)) {
+        Finding f = IdFinding(gt_file, s, im_id, "obj_id " + std::to_string(poses[g].obj_id) +
+                                                     " has no model (models/obj_*.ply) or no models_info entry");
+        f.gt_id = gt_id, f.obj_id = poses[g].obj_id;
+        sink.Add(std::move(f));
+      }
+      if (!s.has_masks) continue;
+      const std::string name = paths.MaskPath(s.dir, im_id, gt_id).filename().string();
+      expected_masks.insert(name);
+      for (const auto& [folder, files] : {std::pair<const char*, const std::set<std::string>*>{"mask", &mask}, {"mask_visib", &visib}}) {
+        if (files->count(name)) continue;
+        Finding f = IdFinding(RelPath(d, s.dir / folder / name), s, im_id, std::string("missing: gt ") + std::to_string(gt_id) +
+                                                                            " of " + gt_file + " has no " + folder + " file");
+        f.gt_id = gt_id, f.obj_id = poses[g].obj_id;
+        sink.Add(std::move(f));
+      }
+    }
+  }
+  if (s.gt_info) {
+    for (const auto& [im_id, infos] : *s.gt_info)
+      if (!s.gt.count(im_id))
+        sink.Add(IdFinding(info_file, s, im_id, "im_id " + std::to_string(im_id) + " is not in " + gt_file));
+  }
+  for (const auto& [im_id, cam] : s.camera)
+    if (!s.gt.count(im_id))
+      sink.Add(IdFinding(cam_file, s, im_id, "im_id " + std::to_string(im_id) + " has a camera but no " + gt_file + " entry",
+                         Severity::kWarning));
+  for (const std::string& f : rgb)
+    if (!expected_rgb.count(f))
+      sink.Add(IdFinding(RelPath(d, s.dir / "rgb" / f), s, -1, "image without a " + gt_file + " entry", Severity::kWarning));
+  if (s.has_masks) {
+    for (const auto& [folder, files] : {std::pair<const char*, const std::set<std::string>*>{"mask", &mask}, {"mask_visib", &visib}})
+      for (const std::string& f : *files)
+        if (!expected_masks.count(f))
+          sink.Add(IdFinding(RelPath(d, s.dir / folder / f), s, -1, "mask without a " + gt_file + " entry", Severity::kWarning));
+  } else {
+    sink.Add(IdFinding(RelPath(d, s.dir), s, -1, "no mask/ and mask_visib/ folders: mask, gt_info and pose-mask checks skipped",
+                       Severity::kWarning));
+  }
+}
+
+void ReadScene(const BopOnDisk& d, BopSceneOnDisk& s, FindingSink& sink) {
+  const DatasetPaths paths(d.root, DatasetLayout::kBop);
+  const fs::path cam_path = paths.SceneCameraPath(s.dir), gt_path = paths.SceneGtPath(s.dir),
+                 info_path = paths.SceneGtInfoPath(s.dir);
+  sink.Items("layout", 3);
+  for (const fs::path& p : {cam_path, info_path})
+    if (!fs::exists(p)) sink.Add(MakeFinding("layout", RelPath(d, p), "missing"));
+  if (fs::exists(cam_path)) ReadSceneCameraFile(d, s, cam_path, sink);
+  if (auto doc = ParseForSchema(d, gt_path, sink)) {
+    WarnUnknownKeys(*doc, Shape::kPerIdList, kSceneGtKeys, RelPath(d, gt_path), sink);
+    s.gt_readable = ReadOrReport(d, gt_path, sink, [&] { s.gt = ReadSceneGt(gt_path); });
+  }
+  if (fs::exists(info_path)) {
+    if (auto doc = ParseForSchema(d, info_path, sink)) {
+      WarnUnknownKeys(*doc, Shape::kPerIdList, kGtInfoKeys, RelPath(d, info_path), sink);
+      std::map<int, std::vector<GtInfo>> info;
+      if (ReadOrReport(d, info_path, sink, [&] { info = ReadSceneGtInfo(info_path); })) s.gt_info = std::move(info);
+    }
+  }
+  const std::string gt_file = RelPath(d, gt_path);
+  for (const auto& [im_id, poses] : s.gt)
+    for (size_t g = 0; g < poses.size(); ++g)
+      CheckRotation(poses[g].cam_from_model.rotation, gt_file,
+                    "\"" + std::to_string(im_id) + "\"[" + std::to_string(g) + "].cam_R_m2c", s.scene_id, im_id,
+                    static_cast<int>(g), poses[g].obj_id, sink);
+}
+
+// models/obj_*.ply by obj_id.
+std::map<int, fs::path> ModelFiles(const fs::path& dir) {
+  static const std::regex name(R"(obj_(\d+)\.ply)");
+  std::map<int, fs::path> models;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    std::smatch m;
+    const std::string file = e.path().filename().string();
+    if (e.is_regular_file() && std::regex_match(file, m, name)) models[std::stoi(m[1])] = e.path();
+  }
+  return models;
+}
+
+}  // namespace
+
+BopOnDisk ReadBopAnnotations(const fs::path& root, FindingSink& sink) {
+  if (!fs::is_directory(root)) throw std::runtime_error(root.string() + ": not a folder");
+  BopOnDisk d;
+  d.root = root;
+  const DatasetPaths paths(root, DatasetLayout::kBop);
+  sink.Items("layout", 3);
+  // camera.json
+  if (!fs::exists(paths.CameraPath())) {
+    sink.Add(MakeFinding("layout", "camera.json", "missing"));
+  } else if (auto doc = ParseForSchema(d, paths.CameraPath(), sink)) {
+    WarnUnknownKeys(*doc, Shape::kObject, kCameraKeys, "camera.json", sink);
+    ReadOrReport(d, paths.CameraPath(), sink, [&] { d.camera = ReadBopCamera(paths.CameraPath()); });
+    if (d.camera) {
+      CheckIntrinsics(d.camera->camera.K(), d.camera->camera.width, d.camera->camera.height, "camera.json", -1, -1, sink);
+      sink.Items("depth_scale");
+      if (!doc->contains("depth_scale"))
+        sink.Add(MakeFinding("depth_scale", "camera.json", "no depth_scale (optional in bop_toolkit, expected by most loaders)",
+                             Severity::kWarning));
+    }
+  }
+  // models
+  d.model_files = ModelFiles(paths.ModelsDir());
+  if (d.model_files.empty()) sink.Add(MakeFinding("layout", "models", "no models/obj_*.ply"));
+  if (!fs::exists(paths.ModelsInfoPath())) {
+    sink.Add(MakeFinding("layout", RelPath(d, paths.ModelsInfoPath()), "missing"));
+  } else if (auto doc = ParseForSchema(d, paths.ModelsInfoPath(), sink)) {
+    WarnUnknownKeys(*doc, Shape::kPerId, kModelsInfoKeys, RelPath(d, paths.ModelsInfoPath()), sink);
+    std::map<int, ModelInfo> info;
+    if (ReadOrReport(d, paths.ModelsInfoPath(), sink, [&] { info = ReadModelsInfo(paths.ModelsInfoPath()); }))
+      d.models_info = std::move(info);
+  }
+  // test targets
+  d.has_test_targets_file = fs::exists(paths.TestTargetsPath());
+  if (d.has_test_targets_file) {
+    if (auto doc = ParseForSchema(d, paths.TestTargetsPath(), sink)) {
+      WarnUnknownKeys(*doc, Shape::kList, kTestTargetKeys, RelPath(d, paths.TestTargetsPath()), sink);
+      std::vector<TestTarget> t;
+      if (ReadOrReport(d, paths.TestTargetsPath(), sink, [&] { t = ReadTestTargets(paths.TestTargetsPath()); }))
+        d.test_targets = std::move(t);
+    }
+  }
+  // scenes
+  for (const fs::path& split : SortedDirs(root)) {
+    if (split.filename() == "models" || split.filename().string().rfind('.', 0) == 0) continue;
+    bool any = false;
+    for (const fs::path& dir : SortedDirs(split)) {
+      if (!fs::exists(paths.SceneGtPath(dir))) continue;
+      BopSceneOnDisk s;
+      s.split = split.filename().string();
+      s.dir = dir;
+      const std::string name = dir.filename().string();
+      if (!IsNumber(name)) {
+        sink.Add(MakeFinding("layout", RelPath(d, dir), "scene folder name is not a number (expected e.g. 000001)"));
+        continue;
+      }
+      s.scene_id = std::stoi(name);
+      ReadScene(d, s, sink);
+      d.scenes.push_back(std::move(s));
+      any = true;
+    }
+    if (any) d.splits.push_back(split.filename().string());
+  }
+  if (d.scenes.empty()) sink.Add(MakeFinding("layout", "", "no {split}/{scene_id}/scene_gt.json"));
+  std::set<int> known;
+  for (const auto& [obj_id, path] : d.model_files)
+    if (!d.models_info || d.models_info->count(obj_id)) known.insert(obj_id);
+  for (BopSceneOnDisk& s : d.scenes) CheckSceneIds(d, s, known, sink);
+  return d;
+}
+
+}  // namespace gtforge

@@ -1,0 +1,345 @@
+// validate, BOP part 3: one frame. Its images and masks are read and checked, its annotated
+// objects re-rendered at their poses (render/annotation_rerender.h) and compared with the
+// stored depth and masks (annotate/render_comparison.h), and its scene_gt_info recomputed by
+// bop_toolkit's rules (annotate/gt_info.h) from the masks and depth on disk.
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+
+#include "annotate/gt_info.h"
+#include "annotate/render_comparison.h"
+#include "formats/atomic_file.h"
+#include "formats/dataset_paths.h"
+#include "formats/image_check.h"
+#include "formats/image_io.h"
+#include "libdata/bop_checks.h"
+#include "tools/pipelines/validate_bop.h"
+
+namespace gtforge {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string Printf(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+std::string Printf(const char* fmt, ...) {
+  char buf[512];
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(buf, sizeof buf, fmt, args);
+  va_end(args);
+  return buf;
+}
+
+struct FrameContext {
+  const BopOnDisk& d;
+  const BopSceneOnDisk& s;
+  int im_id;
+  FindingSink& sink;
+  Finding Make(const std::string& check, const fs::path& file, const std::string& message, int gt = -1,
+               Severity severity = Severity::kError) const {
+    Finding f = MakeFinding(check, RelPath(d, file), message, severity);
+    f.scene_id = s.scene_id, f.im_id = im_id, f.gt_id = gt;
+    if (gt >= 0 && gt < static_cast<int>(s.gt.at(im_id).size())) f.obj_id = s.gt.at(im_id)[gt].obj_id;
+    return f;
+  }
+  std::string Where(int gt = -1) const {
+    return "scene " + std::to_string(s.scene_id) + " im " + std::to_string(im_id) + (gt >= 0 ? " gt " + std::to_string(gt) : "");
+  }
+};
+
+// The file's bytes when it is a complete PNG / JPEG, else an images/masks finding and nullopt.
+std::optional<std::string> CompleteImageBytes(const FrameContext& c, const std::string& check, const fs::path& path,
+                                              int gt) {
+  std::string bytes;
+  try {
+    bytes = ReadFileBytes(path);
+  } catch (const std::exception& e) {
+    c.sink.Add(c.Make(check, path, e.what(), gt));
+    return std::nullopt;
+  }
+  const bool jpg = path.extension() == ".jpg";
+  const std::string problem = jpg ? JpegStructureProblem(bytes) : PngStructureProblem(bytes);
+  if (!problem.empty()) {
+    c.sink.Add(c.Make(check, path, std::string(jpg ? "JPEG" : "PNG") + " " + problem, gt));
+    return std::nullopt;
+  }
+  return bytes;
+}
+
+template <typename Img>
+bool CheckSize(const FrameContext& c, const std::string& check, const fs::path& path, const Img& img, int W, int H, int gt) {
+  if (img.width == W && img.height == H) return true;
+  c.sink.Add(c.Make(check, path, Printf("%dx%d image, camera.json says %dx%d", img.width, img.height, W, H), gt));
+  return false;
+}
+
+std::optional<Image8> ReadRgb(const FrameContext& c, int W, int H) {
+  auto ext = c.s.rgb_ext.find(c.im_id);
+  if (ext == c.s.rgb_ext.end()) return std::nullopt;  // reported by the ids check
+  const fs::path path = DatasetPaths(c.d.root, DatasetLayout::kBop).RgbPath(c.s.dir, c.im_id, ext->second);
+  c.sink.Items("images");
+  if (!CompleteImageBytes(c, "images", path, -1)) return std::nullopt;
+  try {
+    Image8 rgb = ReadPng8(path);
+    if (!CheckSize(c, "images", path, rgb, W, H, -1)) return std::nullopt;
+    if (rgb.channels != 3)
+      c.sink.Add(c.Make("images", path, Printf("%d channel(s), expected 3 (RGB)", rgb.channels), -1, Severity::kWarning));
+    return rgb;
+  } catch (const std::exception& e) {
+    c.sink.Add(c.Make("images", path, e.what()));
+    return std::nullopt;
+  }
+}
+
+// Stored depth in metres (value * depth_scale mm), or nullopt.
+std::optional<ImageF> ReadDepth(const FrameContext& c, int W, int H, double depth_scale) {
+  const fs::path path = DatasetPaths(c.d.root, DatasetLayout::kBop).DepthPath(c.s.dir, c.im_id);
+  if (!c.s.has_depth || !fs::exists(path)) return std::nullopt;
+  c.sink.Items("images");
+  if (!CompleteImageBytes(c, "images", path, -1)) return std::nullopt;
+  try {
+    const Image16 raw = ReadPng16(path);
+    if (!CheckSize(c, "images", path, raw, W, H, -1)) return std::nullopt;
+    ImageF depth(W, H, 1, 0.f);
+    for (size_t i = 0; i < raw.data.size(); ++i) depth.data[i] = static_cast<float>(raw.data[i] * depth_scale / 1000.0);
+    return depth;
+  } catch (const std::exception& e) {
+    c.sink.Add(c.Make("images", path, std::string(e.what()) + " (expected a 16-bit single-channel PNG)"));
+    return std::nullopt;
+  }
+}
+
+// A mask file as 0/1, after its checks (complete PNG, 8-bit, one channel, size, values 0/255).
+std::optional<Image8> ReadMask(const FrameContext& c, const fs::path& path, int W, int H, int gt) {
+  if (!fs::exists(path)) return std::nullopt;  // reported by the ids check
+  c.sink.Items("masks");
+  if (!CompleteImageBytes(c, "masks", path, gt)) return std::nullopt;
+  Image8 raw;
+  try {
+    raw = ReadPng8(path);
+  } catch (const std::exception& e) {
+    c.sink.Add(c.Make("masks", path, std::string(e.what()) + " (expected an 8-bit single-channel PNG)", gt));
+    return std::nullopt;
+  }
+  if (!CheckSize(c, "masks", path, raw, W, H, gt)) return std::nullopt;
+  if (raw.channels != 1) {
+    c.sink.Add(c.Make("masks", path, Printf("%d channels, expected 1", raw.channels), gt));
+    return std::nullopt;
+  }
+  const MaskValueCounts v = CountMaskValues(raw);
+  if (v.other > 0) {
+    Finding f = c.Make("masks", path,
+                       Printf("%lld pixel(s) neither 0 nor 255 (first at x=%d y=%d: %d); read as set when >= 128", v.other,
+                              v.first_other_x, v.first_other_y, v.first_other_value),
+                       gt);
+    f.numbers = {{"other_values", v.other}};
+    c.sink.Add(std::move(f));
+  }
+  return MaskToBinary(raw);
+}
+
+void CheckMaskRelations(const FrameContext& c, const std::vector<std::optional<Image8>>& mask,
+                        const std::vector<std::optional<Image8>>& visib) {
+  const DatasetPaths paths(c.d.root, DatasetLayout::kBop);
+  for (size_t g = 0; g < mask.size(); ++g) {
+    if (!mask[g] || !visib[g]) continue;
+    c.sink.Items("masks");
+    const long long outside = CountOutside(*visib[g], *mask[g]);
+    if (outside == 0) continue;
+    Finding f = c.Make("masks", paths.MaskVisibPath(c.s.dir, c.im_id, static_cast<int>(g)),
+                       Printf("%lld mask_visib pixel(s) outside mask (mask_visib must be a subset of mask)", outside),
+                       static_cast<int>(g));
+    f.numbers = {{"pixels_outside_mask", outside}};
+    c.sink.Add(std::move(f));
+  }
+  for (size_t a = 0; a < visib.size(); ++a) {
+    for (size_t b = a + 1; b < visib.size(); ++b) {
+      if (!visib[a] || !visib[b]) continue;
+      c.sink.Items("masks");
+      const long long both = CountBoth(*visib[a], *visib[b]);
+      if (both == 0) continue;
+      Finding f = c.Make("masks", paths.MaskVisibPath(c.s.dir, c.im_id, static_cast<int>(b)),
+                         Printf("%lld pixel(s) visible in both gt %zu and gt %zu (mask_visib of one image must be disjoint)",
+                                both, a, b),
+                         static_cast<int>(b));
+      f.numbers = {{"overlap_pixels", both}, {"other_gt_id", a}};
+      c.sink.Add(std::move(f));
+    }
+  }
+}
+
+// Why a stored mask does not match its re-render: swapped with another gt, shifted by whole
+// pixels, or rendered with OpenGL pixel centres; empty when none of these explains it.
+std::string DiagnoseMask(const FrameContext& c, const BopModels& models, const std::vector<MeshInstance>& objects,
+                         const AnnotationRender& render, const PinholeCamera& camera, int g, const Image8& stored,
+                         double iou, const ValidateOptions& o, nlohmann::json& numbers) {
+  for (size_t h = 0; h < render.silhouettes.size(); ++h) {
+    if (static_cast<int>(h) == g) continue;
+    const double other = MaskIoU(stored, render.silhouettes[h].mask);
+    if (other >= o.min_mask_iou && other > iou) {
+      numbers["matches_gt_id"] = h;
+      numbers["iou_with_that_render"] = other;
+      return Printf("it matches the re-render of gt %zu (obj %d) with IoU %.3f: masks of gt %d and gt %zu swapped?", h,
+                    c.s.gt.at(c.im_id)[h].obj_id, other, g, h);
+    }
+  }
+  const MaskShift shift = BestMaskShift(stored, render.silhouettes[g].mask, 2);
+  if ((shift.dx || shift.dy) && shift.iou >= o.min_mask_iou && shift.iou > iou + 0.01) {
+    numbers["offset_px"] = {-shift.dx, -shift.dy};
+    numbers["iou_after_shifting_back"] = shift.iou;
+    return Printf("the stored mask is the re-render offset by (%+d, %+d) px (IoU %.3f after shifting it back)", -shift.dx,
+                  -shift.dy, shift.iou);
+  }
+  PinholeCamera gl = camera;
+  gl.cx -= 0.5, gl.cy -= 0.5;
+  const double gl_iou = MaskIoU(stored, RenderAnnotatedSilhouette(*models.library, objects, g, gl, 1).mask);
+  numbers["iou_with_opengl_pixel_centres"] = gl_iou;
+  if (gl_iou > iou + 0.005 && gl_iou >= o.min_mask_iou)
+    return Printf("it matches a render that samples pixel (u, v) at (u + 0.5, v + 0.5) in K's frame (IoU %.3f): "
+                  "OpenGL pixel centres, as bop_toolkit's renderers; gtforge samples at integer (u, v) (DESIGN.md §2)",
+                  gl_iou);
+  return "";
+}
+
+void ComparePose(const FrameContext& c, const BopModels& models, const std::vector<MeshInstance>& objects,
+                 const AnnotationRender& render, const PinholeCamera& camera, int g, const Image8& mask,
+                 const Image8& visib, const std::optional<ImageF>& depth, const ValidateOptions& o, double& badness) {
+  const DatasetPaths paths(c.d.root, DatasetLayout::kBop);
+  const ImageF no_depth(camera.width, camera.height, 1, 0.f);
+  const double tol = o.depth_tolerance_mm / 1000.0;
+  const GtRenderComparison r = CompareWithRender(render, g, mask, visib, depth ? *depth : no_depth, tol);
+  const fs::path gt_file = paths.SceneGtPath(c.s.dir);
+  if (depth && r.depth_px > 0) {
+    c.sink.Items("pose_depth");
+    const double offset_mm = r.median_offset * 1000.0;
+    c.sink.Observe("pose_depth", 1 - r.depth_share,
+                   Printf("%.1f%% agree, median offset %+.2f mm at %s", 100 * r.depth_share, offset_mm, c.Where(g).c_str()));
+    badness = std::max(badness, 1 - r.depth_share);
+    const bool biased = std::abs(offset_mm) > o.depth_bias_mm;
+    if (r.depth_share < o.min_depth_share || biased) {
+      std::string why;
+      if (std::abs(r.median_ratio - 1) > 0.02)
+        why = Printf("median stored / rendered depth = %.4g: depth_scale or the depth unit is off by that factor",
+                     r.median_ratio);
+      else if (biased)
+        why = Printf("median stored - rendered depth = %+.2f mm (limit %.2f): the pose is off along the view axis or the "
+                     "depth is offset", offset_mm, o.depth_bias_mm);
+      else
+        why = "the pose (or the depth) is wrong";
+      Finding f = c.Make("pose_depth", gt_file,
+                         Printf("stored depth agrees with the re-render within %.3g mm on %.1f%% of %lld mask_visib pixels; ",
+                                o.depth_tolerance_mm, 100 * r.depth_share, r.depth_px) + why, g);
+      f.numbers = {{"depth_share", r.depth_share}, {"compared_px", r.depth_px}, {"median_offset_mm", offset_mm},
+                   {"median_ratio", r.median_ratio}, {"tolerance_mm", o.depth_tolerance_mm}};
+      c.sink.Add(std::move(f));
+    }
+  }
+  c.sink.Items("pose_mask");
+  const double worst_iou = std::min(r.mask_iou, r.visib_iou);
+  c.sink.Observe("pose_mask", 1 - worst_iou,
+                 Printf("IoU mask %.3f, mask_visib %.3f at %s", r.mask_iou, r.visib_iou, c.Where(g).c_str()));
+  badness = std::max(badness, 1 - worst_iou);
+  if (worst_iou >= o.min_mask_iou) return;
+  nlohmann::json numbers = {{"mask_iou", r.mask_iou}, {"visib_iou", r.visib_iou}, {"mask_px", r.mask_px},
+                            {"rendered_px", r.rendered_px}, {"visib_px", r.visib_px},
+                            {"expected_visib_px", r.expected_visib_px}};
+  std::string message;
+  fs::path file;
+  if (r.mask_iou < o.min_mask_iou) {
+    file = paths.MaskPath(c.s.dir, c.im_id, g);
+    message = Printf("IoU of the stored mask with the object re-rendered at its pose is %.3f (%lld vs %lld px)", r.mask_iou,
+                     r.mask_px, r.rendered_px);
+    const std::string why = DiagnoseMask(c, models, objects, render, camera, g, mask, r.mask_iou, o, numbers);
+    message += why.empty() ? ": the pose or the mask is wrong" : ": " + why;
+  } else {
+    file = paths.MaskVisibPath(c.s.dir, c.im_id, g);
+    message = Printf("IoU of the stored mask_visib with the visible part of the re-render (by the stored depth, tolerance "
+                     "%.3g mm) is %.3f (%lld vs %lld px)", o.depth_tolerance_mm, r.visib_iou, r.visib_px, r.expected_visib_px);
+  }
+  Finding f = c.Make("pose_mask", file, message, g);
+  f.numbers = numbers;
+  c.sink.Add(std::move(f));
+}
+
+void CompareGtInfo(const FrameContext& c, int g, const GtInfo& stored, const GtInfo& computed) {
+  c.sink.Items("gt_info");
+  nlohmann::json diff = nlohmann::json::object();
+  std::string text;
+  auto field = [&](const char* name, const nlohmann::json& s, const nlohmann::json& r) {
+    if (s == r) return;
+    diff[name] = {{"stored", s}, {"recomputed", r}};
+    text += std::string(text.empty() ? "" : ", ") + name + " " + s.dump() + " (recomputed " + r.dump() + ")";
+  };
+  field("bbox_obj", stored.bbox_obj, computed.bbox_obj);
+  field("bbox_visib", stored.bbox_visib, computed.bbox_visib);
+  field("px_count_all", stored.px_count_all, computed.px_count_all);
+  field("px_count_valid", stored.px_count_valid, computed.px_count_valid);
+  field("px_count_visib", stored.px_count_visib, computed.px_count_visib);
+  const double dv = std::abs(stored.visib_fract - computed.visib_fract);
+  if (dv > 1e-6) field("visib_fract", stored.visib_fract, computed.visib_fract);
+  c.sink.Observe("gt_info", dv + diff.size(), diff.empty() ? Printf("visib_fract off by %.2g at %s", dv, c.Where(g).c_str())
+                                                           : Printf("%zu field(s) differ at %s", diff.size(), c.Where(g).c_str()));
+  if (diff.empty()) return;
+  Finding f = c.Make("gt_info", DatasetPaths(c.d.root, DatasetLayout::kBop).SceneGtInfoPath(c.s.dir),
+                     "\"" + std::to_string(c.im_id) + "\"[" + std::to_string(g) + "]: " + text, g);
+  f.numbers = diff;
+  c.sink.Add(std::move(f));
+}
+
+}  // namespace
+
+FrameOutcome CheckBopFrame(const BopOnDisk& d, const BopModels& models, const BopFrameRef& frame,
+                           const ValidateOptions& o, int threads) {
+  FrameOutcome out;
+  const BopSceneOnDisk& s = d.scenes.at(frame.scene);
+  const FrameContext c{d, s, frame.im_id, out.sink};
+  const std::vector<GtPose>& gt = s.gt.at(frame.im_id);
+  const auto cam = s.camera.find(frame.im_id);
+  const int W = d.camera ? d.camera->camera.width : -1, H = d.camera ? d.camera->camera.height : -1;
+  if (W <= 0 || H <= 0 || cam == s.camera.end()) return out;  // reported with camera.json / scene_camera.json
+  const std::optional<Image8> rgb = ReadRgb(c, W, H);
+  const std::optional<ImageF> depth = ReadDepth(c, W, H, cam->second.depth_scale);
+  const DatasetPaths paths(d.root, DatasetLayout::kBop);
+  std::vector<std::optional<Image8>> mask(gt.size()), visib(gt.size());
+  if (s.has_masks) {
+    for (size_t g = 0; g < gt.size(); ++g) {
+      const int gt_id = static_cast<int>(g);
+      mask[g] = ReadMask(c, paths.MaskPath(s.dir, frame.im_id, gt_id), W, H, gt_id);
+      visib[g] = ReadMask(c, paths.MaskVisibPath(s.dir, frame.im_id, gt_id), W, H, gt_id);
+    }
+    CheckMaskRelations(c, mask, visib);
+  }
+  // The re-render needs every object's model (an occluder missing would change the others).
+  std::vector<MeshInstance> objects;
+  for (const GtPose& p : gt) {
+    auto m = models.mesh_of_obj.find(p.obj_id);
+    if (m == models.mesh_of_obj.end()) return out;  // reported by the ids / models_info checks
+    objects.push_back({m->second, p.cam_from_model});
+  }
+  const PinholeCamera camera = PinholeCamera::FromK(cam->second.K, W, H);
+  if (!IntrinsicsProblem(cam->second.K, W, H).empty()) return out;
+  const AnnotationRender render = RenderAnnotatedObjects(*models.library, objects, camera, threads);
+  std::vector<GtInfo> infos;
+  for (size_t g = 0; g < gt.size(); ++g) {
+    if (!mask[g] || !visib[g]) continue;
+    ComparePose(c, models, objects, render, camera, static_cast<int>(g), *mask[g], *visib[g], depth, o, out.badness);
+    if (!depth) continue;
+    Silhouette on_disk = render.silhouettes[g];  // px_count_all and bbox_obj need the canvas
+    on_disk.mask = *mask[g];
+    infos.push_back(ComputeGtInfo(on_disk, *visib[g], *depth));
+  }
+  if (infos.size() == gt.size()) {
+    if (s.gt_info) {
+      auto stored = s.gt_info->find(frame.im_id);
+      if (stored != s.gt_info->end() && stored->second.size() == gt.size())
+        for (size_t g = 0; g < gt.size(); ++g) CompareGtInfo(c, static_cast<int>(g), stored->second[g], infos[g]);
+    }
+    out.gt_info = std::move(infos);
+  }
+  if (out.sink.errors() > 0) out.badness += 1;
+  (void)rgb;
+  return out;
+}
+
+}  // namespace gtforge
