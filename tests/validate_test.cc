@@ -190,10 +190,12 @@ TEST_F(ValidateTest, MaskShiftedByOnePixel) {
 TEST_F(ValidateTest, VisibFractEdited) {
   const fs::path d = Copy("visib_fract");
   json info = Load(Scene0(d) / "scene_gt_info.json");
-  info["1"][0]["visib_fract"] = info["1"][0]["visib_fract"].get<double>() * 0.9;
+  int g = 0;
+  while (info["1"][g]["visib_fract"].get<double>() < 0.5) ++g;
+  info["1"][g]["visib_fract"] = info["1"][g]["visib_fract"].get<double>() * 0.9;
   Save(Scene0(d) / "scene_gt_info.json", info);
   const ValidationReport r = Validate(d);
-  EXPECT_TRUE(Has(r, "gt_info", "visib_fract", 1, 0)) << All(r);
+  EXPECT_TRUE(Has(r, "gt_info", "visib_fract", 1, g)) << All(r);
   EXPECT_EQ(r.sink.tallies().at("gt_info").failures, 1) << All(r);
   // --fix rewrites scene_gt_info.json (the old one kept as .bak) and leaves images alone.
   const auto images_before = testing::Snapshot(Scene0(d) / "rgb");
