@@ -37,7 +37,7 @@ GtRenderComparison CompareWithRender(const AnnotationRender& render, int g, cons
   GtRenderComparison c;
   const Image8& rendered = render.silhouettes.at(g).mask;
   long long mask_both = 0, visib_both = 0;
-  std::vector<double> offsets, ratios;
+  std::vector<double> offsets, ratios, residuals;
   for (int y = 0; y < rendered.height; ++y) {
     for (int x = 0; x < rendered.width; ++x) {
       const bool r = rendered.at(x, y) != 0, m = stored_mask.at(x, y) != 0, v = stored_visib.at(x, y) != 0;
@@ -54,6 +54,7 @@ GtRenderComparison CompareWithRender(const AnnotationRender& render, int g, cons
       if (!v || d_stored <= 0) continue;
       ++c.depth_px;
       c.depth_agree_px += agree;
+      if (agree) residuals.push_back(std::abs(double(d_stored) - d_render));
       if (front) {
         offsets.push_back(double(d_stored) - d_render);
         ratios.push_back(double(d_stored) / d_render);
@@ -65,6 +66,11 @@ GtRenderComparison CompareWithRender(const AnnotationRender& render, int g, cons
   c.depth_share = c.depth_px > 0 ? double(c.depth_agree_px) / double(c.depth_px) : 1.0;
   c.median_offset = Median(offsets);
   c.median_ratio = ratios.empty() ? 1.0 : Median(ratios);
+  if (!residuals.empty()) {
+    const size_t k = std::min(residuals.size() - 1, static_cast<size_t>(0.95 * residuals.size()));
+    std::nth_element(residuals.begin(), residuals.begin() + k, residuals.end());
+    c.p95_abs_residual = residuals[k];
+  }
   return c;
 }
 

@@ -8,7 +8,9 @@
 //   Unannotated occluders (distractors) are excluded through the stored depth.
 // - depth: over stored mask_visib pixels with stored depth > 0, the share whose rendered depth of
 //   this object agrees within `tolerance`, the median of stored - rendered [m] and the median of
-//   stored / rendered (10 = depth_scale 10x too large, 1000 = a millimetre/metre mix-up).
+//   stored / rendered (10 = depth_scale 10x too large, 1000 = a millimetre/metre mix-up), and the
+//   95th percentile of |stored - rendered| over the agreeing pixels (exact synthetic depth: the
+//   quantisation step; a pose rotated by 1 degree: a ramp of about a millimetre).
 #pragma once
 
 #include "libdata/image.h"
@@ -25,6 +27,7 @@ struct GtRenderComparison {
   double depth_share = 1;                      // depth_agree_px / depth_px (1 when none compared)
   double median_offset = 0;                    // stored - rendered [m], over the compared pixels
   double median_ratio = 1;                     // stored / rendered
+  double p95_abs_residual = 0;  // 95th percentile of |stored - rendered| [m] over the agreeing pixels
 };
 
 // `stored_mask`, `stored_visib`: 0/1; `stored_depth`: metres, 0 = no depth.

@@ -136,7 +136,8 @@ TEST_F(ValidateTest, PoseRotatedOneDegree) {
   for (int i = 0; i < 9; ++i) gt["0"][g]["cam_R_m2c"][i] = R(i / 3, i % 3);
   Save(Scene0(d) / "scene_gt.json", gt);
   const ValidationReport r = Validate(d);
-  EXPECT_TRUE(Has(r, "pose_mask", "IoU", 0, g) || Has(r, "pose_depth", "", 0, g)) << All(r);
+  EXPECT_TRUE(r.exact) << "a folder gtforge render wrote is checked in exact mode";
+  EXPECT_TRUE(Has(r, "pose_depth", "differs slightly", 0, g)) << All(r);
   EXPECT_EQ(r.sink.tallies().at("rotation").failures, 0) << "a rotated R is still a rotation";
 }
 

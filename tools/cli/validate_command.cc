@@ -27,6 +27,7 @@ int RunValidateCommand(const ValidateOptions& o, bool quiet, int max_listed) {
                 return s;
               }()).c_str(),
               r.frames_checked, r.frames_total);
+  std::printf("exact mode %s (%s)\n", r.exact ? "on" : "off", r.exact_because.c_str());
   std::printf("%s", SummaryTable(r).c_str());
   int listed = 0;
   for (const Finding& f : r.sink.findings()) {
@@ -64,6 +65,8 @@ void AddValidateCommand(CLI::App& app, int& exit_code) {
       "Pose checks: each GT object is re-rendered at its pose with gtforge's Embree renderer (pixel centres at integer\n"
       "(u, v), OpenCV); per GT: the share of mask_visib pixels whose stored depth is within --depth-tolerance of the\n"
       "render, the median offset (--depth-bias), and the IoU of stored mask / mask_visib with the render (--min-iou).\n"
+      "Exact mode (--exact, on by default for folders `gtforge render` wrote) tightens both for synthetic data, where\n"
+      "depth and masks come from a renderer at the stored poses: it catches a pose rotated by 1 degree.\n"
       "A failing mask is diagnosed: swapped with another GT, offset by whole pixels, or OpenGL pixel centres.\n"
       "--fix rewrites only derivable files, atomically, keeping the old one as *.bak; never images or poses.\n"
       "Exit codes: 0 clean, 3 problems found, 1 unreadable input (not a dataset), 2 usage error.");
@@ -83,6 +86,10 @@ void AddValidateCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--min-depth-share", o->min_depth_share,
                   "least share of mask_visib pixels whose depth agrees (default 0.95)");
   cmd->add_option("--min-iou", o->min_mask_iou, "least IoU of stored mask / mask_visib with the re-render (default 0.98)");
+  cmd->add_option("--exact", o->exact_mode,
+                  "auto, on or off: exact mode for rendered datasets (mask IoU >= 0.995, p95 |stored - rendered depth| "
+                  "<= max(0.5 mm, depth_scale)); auto = on when the folder holds a gtforge manifest")
+      ->check(CLI::IsMember({"auto", "on", "off"}));
   cmd->add_option("--max-frames", o->max_frames, "check at most N frames (default: all)");
   cmd->add_option("--every", o->every, "check every K-th frame (default 1)");
   cmd->add_flag("--fix", o->fix, "rewrite scene_gt_info.json, models_info.json and test_targets_bop19.json from the "

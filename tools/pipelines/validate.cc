@@ -72,6 +72,10 @@ void CheckValidateOptions(const ValidateOptions& o) {
   if (!(o.min_mask_iou >= 0 && o.min_mask_iou <= 1)) throw std::invalid_argument("--min-iou: expected 0..1");
   if (o.every < 1) throw std::invalid_argument("--every: expected a number >= 1");
   if (o.max_frames < -1 || o.max_frames == 0) throw std::invalid_argument("--max-frames: expected a number >= 1");
+  if (o.exact_mode != "auto" && o.exact_mode != "on" && o.exact_mode != "off")
+    throw std::invalid_argument("--exact: expected auto, on or off");
+  if (!(o.exact_min_iou >= 0 && o.exact_min_iou <= 1)) throw std::invalid_argument("exact_min_iou: expected 0..1");
+  if (!(o.exact_depth_residual_mm > 0)) throw std::invalid_argument("exact_depth_residual_mm: expected > 0");
   if (o.fix && (o.every != 1 || o.max_frames >= 0))
     throw std::invalid_argument("--fix needs the full pass (it rewrites whole files): drop --every / --max-frames");
 }
@@ -85,12 +89,20 @@ ValidationReport RunValidate(const ValidateOptions& o, ProgressReporter& progres
     throw std::runtime_error(o.dataset.string() + ": detected " + kind.kind + " (" + kind.because +
                              "); gtforge validate checks only bop datasets so far (issue 10: " + kind.kind +
                              " is not implemented yet)");
+  ValidateOptions resolved = o;
+  resolved.exact = o.exact_mode == "on" || (o.exact_mode == "auto" && fs::exists(o.dataset / kManifestName));
+  if (resolved.exact) resolved.min_mask_iou = std::max(o.min_mask_iou, o.exact_min_iou);
   BopReportPictures pictures;
-  ValidationReport report = RunValidateBop(o, progress, o.report_dir.empty() ? nullptr : &pictures);
+  ValidationReport report = RunValidateBop(resolved, progress, o.report_dir.empty() ? nullptr : &pictures);
   report.path = o.dataset.string();
   report.detection = kind.because;
+  report.exact = resolved.exact;
+  report.exact_because = o.exact_mode != "auto" ? "--exact " + o.exact_mode
+                         : resolved.exact       ? "auto: the folder holds a gtforge manifest (written by gtforge render)"
+                                                : "auto: no gtforge manifest (not written by gtforge render)";
   report.settings = {{"depth_tolerance_mm", o.depth_tolerance_mm}, {"depth_bias_mm", o.depth_bias_mm},
-                     {"min_depth_share", o.min_depth_share}, {"min_iou", o.min_mask_iou},
+                     {"min_depth_share", o.min_depth_share}, {"min_iou", resolved.min_mask_iou},
+                     {"exact", resolved.exact}, {"exact_depth_residual_mm", o.exact_depth_residual_mm},
                      {"every", o.every}, {"max_frames", o.max_frames}, {"fix", o.fix}};
   if (!o.report_dir.empty()) {
     StagedFolder out(o.report_dir, {o.overwrite});

@@ -42,6 +42,14 @@ struct ValidateOptions {
   std::filesystem::path report_dir;  // empty: no files written
   bool overwrite = false;            // replace a report folder gtforge wrote
   int html_frames = 6;               // worst frames shown in report.html
+  // Exact mode, for synthetic datasets whose depth and masks come from a renderer at the stored
+  // poses: the mask IoU must reach exact_min_iou and the 95th percentile of |stored - rendered
+  // depth| (agreeing pixels) stay within max(exact_depth_residual_mm, depth_scale). "auto": on
+  // when the folder holds a gtforge manifest (written by `gtforge render`), said in the report.
+  std::string exact_mode = "auto";   // auto | on | off
+  double exact_min_iou = 0.995;
+  double exact_depth_residual_mm = 0.5;
+  bool exact = false;                // resolved from exact_mode by RunValidate
 };
 
 // The kinds --kind accepts, "auto" first.

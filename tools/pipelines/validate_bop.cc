@@ -132,6 +132,14 @@ void Fix(const BopOnDisk& d, const BopModels& models, const GtInfoByFrame& recom
     const BopSceneOnDisk& s = d.scenes[i];
     const fs::path path = paths.SceneGtInfoPath(s.dir);
     if (!s.gt_readable || (fs::exists(path) && !HasErrorsOn(report, RelPath(d, path)))) continue;
+    const bool pose_problems = std::any_of(report.sink.findings().begin(), report.sink.findings().end(), [&](const Finding& f) {
+      return (f.check == "pose_mask" || f.check == "pose_depth") && f.scene_id == s.scene_id &&
+             f.file.rfind(s.split + "/", 0) == 0;
+    });
+    if (pose_problems) {  // recomputing from a wrong pose would bake it into scene_gt_info
+      progress.Note("--fix: " + RelPath(d, path) + " not rewritten: the scene has pose problems (see pose_mask / pose_depth)");
+      continue;
+    }
     std::map<int, std::vector<GtInfo>> info;
     for (const auto& [im, gt] : s.gt) {
       auto it = recomputed.find({i, im});

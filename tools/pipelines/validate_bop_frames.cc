@@ -204,7 +204,8 @@ std::string DiagnoseMask(const FrameContext& c, const BopModels& models, const s
 
 void ComparePose(const FrameContext& c, const BopModels& models, const std::vector<MeshInstance>& objects,
                  const AnnotationRender& render, const PinholeCamera& camera, int g, const Image8& mask,
-                 const Image8& visib, const std::optional<ImageF>& depth, const ValidateOptions& o, double& badness) {
+                 const Image8& visib, const std::optional<ImageF>& depth, double depth_scale_mm,
+                 const ValidateOptions& o, double& badness) {
   const DatasetPaths paths(c.d.root, DatasetLayout::kBop);
   const ImageF no_depth(camera.width, camera.height, 1, 0.f);
   const double tol = o.depth_tolerance_mm / 1000.0;
@@ -214,10 +215,14 @@ void ComparePose(const FrameContext& c, const BopModels& models, const std::vect
     c.sink.Items("pose_depth");
     const double offset_mm = r.median_offset * 1000.0;
     c.sink.Observe("pose_depth", 1 - r.depth_share,
-                   Printf("%.1f%% agree, median offset %+.2f mm at %s", 100 * r.depth_share, offset_mm, c.Where(g).c_str()));
+                   Printf("%.1f%% agree, median offset %+.2f mm, p95 |residual| %.3f mm at %s", 100 * r.depth_share,
+                          offset_mm, r.p95_abs_residual * 1000.0, c.Where(g).c_str()));
     badness = std::max(badness, 1 - r.depth_share);
     const bool biased = std::abs(offset_mm) > o.depth_bias_mm;
-    if (r.depth_share < o.min_depth_share || biased) {
+    const double residual_mm = r.p95_abs_residual * 1000.0;
+    const double residual_limit_mm = std::max(o.exact_depth_residual_mm, depth_scale_mm);
+    const bool inexact = o.exact && residual_mm > residual_limit_mm;
+    if (r.depth_share < o.min_depth_share || biased || inexact) {
       std::string why;
       if (std::abs(r.median_ratio - 1) > 0.02)
         why = Printf("median stored / rendered depth = %.4g: depth_scale or the depth unit is off by that factor",
@@ -225,13 +230,18 @@ void ComparePose(const FrameContext& c, const BopModels& models, const std::vect
       else if (biased)
         why = Printf("median stored - rendered depth = %+.2f mm (limit %.2f): the pose is off along the view axis or the "
                      "depth is offset", offset_mm, o.depth_bias_mm);
+      else if (inexact)
+        why = Printf("exact mode: the 95th percentile of |stored - rendered depth| is %.3f mm (limit %.3f mm): the "
+                     "pose differs slightly from the one the depth was rendered at (a small rotation or shift)",
+                     residual_mm, residual_limit_mm);
       else
         why = "the pose (or the depth) is wrong";
       Finding f = c.Make("pose_depth", gt_file,
                          Printf("stored depth agrees with the re-render within %.3g mm on %.1f%% of %lld mask_visib pixels; ",
                                 o.depth_tolerance_mm, 100 * r.depth_share, r.depth_px) + why, g);
       f.numbers = {{"depth_share", r.depth_share}, {"compared_px", r.depth_px}, {"median_offset_mm", offset_mm},
-                   {"median_ratio", r.median_ratio}, {"tolerance_mm", o.depth_tolerance_mm}};
+                   {"median_ratio", r.median_ratio}, {"tolerance_mm", o.depth_tolerance_mm},
+                   {"p95_abs_residual_mm", residual_mm}};
       c.sink.Add(std::move(f));
     }
   }
@@ -281,6 +291,9 @@ void CompareGtInfo(const FrameContext& c, int g, const GtInfo& stored, const GtI
   c.sink.Observe("gt_info", dv + diff.size(), diff.empty() ? Printf("visib_fract off by %.2g at %s", dv, c.Where(g).c_str())
                                                            : Printf("%zu field(s) differ at %s", diff.size(), c.Where(g).c_str()));
   if (diff.empty()) return;
+  if (diff.contains("px_count_all") || diff.contains("bbox_obj"))
+    text += " (px_count_all and bbox_obj come from the re-render at the stored pose: where pose_mask fails too, the "
+            "pose is wrong rather than scene_gt_info)";
   Finding f = c.Make("gt_info", DatasetPaths(c.d.root, DatasetLayout::kBop).SceneGtInfoPath(c.s.dir),
                      "\"" + std::to_string(c.im_id) + "\"[" + std::to_string(g) + "]: " + text, g);
   f.numbers = diff;
@@ -323,7 +336,8 @@ FrameOutcome CheckBopFrame(const BopOnDisk& d, const BopModels& models, const Bo
   std::vector<GtInfo> infos;
   for (size_t g = 0; g < gt.size(); ++g) {
     if (!mask[g] || !visib[g]) continue;
-    ComparePose(c, models, objects, render, camera, static_cast<int>(g), *mask[g], *visib[g], depth, o, out.badness);
+    ComparePose(c, models, objects, render, camera, static_cast<int>(g), *mask[g], *visib[g], depth,
+                cam->second.depth_scale, o, out.badness);
     if (!depth) continue;
     Silhouette on_disk = render.silhouettes[g];  // px_count_all and bbox_obj need the canvas
     on_disk.mask = *mask[g];

@@ -84,6 +84,7 @@ nlohmann::json ReportJson(const ValidationReport& r) {
   j["splits"] = r.splits;
   j["frames"] = {{"total", r.frames_total}, {"checked", r.frames_checked}};
   j["settings"] = r.settings;
+  j["exact"] = {{"on", r.exact}, {"because", r.exact_because}};
   j["errors"] = r.sink.errors();
   j["warnings"] = r.sink.warnings();
   j["fixed_files"] = r.fixed_files;

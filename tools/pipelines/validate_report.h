@@ -64,6 +64,8 @@ struct ValidationReport {
   int frames_total = 0, frames_checked = 0;
   std::vector<std::string> splits;
   FindingSink sink;
+  bool exact = false;          // exact mode (validate.h)
+  std::string exact_because;   // why
   nlohmann::json settings = nlohmann::json::object();  // tolerances used
   std::vector<std::string> fixed_files;                // written by --fix (old kept as *.bak)
 };
