@@ -289,6 +289,39 @@ TEST_F(ValidateTest, OpenGlPixelCentresAreDiagnosed) {
   EXPECT_TRUE(Has(r, "gt_info", "")) << All(r);  // px_count_all / bbox_obj of the half-pixel render differ
 }
 
+// Another route to a BOP dataset: `aruco label` on a simulated capture. Its masks are rendered at
+// the tracked poses, its depth is the capture's (the true poses): validate reports exactly that
+// difference (the tracking error, ~1 mm) in exact mode and nothing else; with --exact off (the
+// tolerances for captured depth) it is clean.
+TEST_F(ValidateTest, ArucoLabelledCaptureDiffersByTheTrackingError) {
+  const fs::path aruco = testing::SourceDir() / "samples" / "aruco";
+  json objects = Load(aruco / "objects.json");
+  for (auto& obj : objects["objects"]) obj["model"] = (aruco / obj["model"].get<std::string>()).string();
+  Save(*dir_ / "aruco_objects.json", objects);
+  const fs::path cap = *dir_ / "capture", lab = *dir_ / "labelled";
+  for (const std::string& cmd :
+       {"aruco simulate --board " + Q(aruco / "board.json") + " --objects " + Q(*dir_ / "aruco_objects.json") + " -o " +
+            Q(cap) + " --frames 3 -q",
+        "aruco track " + Q(cap / "rgb") + " --camera " + Q(cap / "camera.json") + " --board " + Q(aruco / "board.json") +
+            " -o " + Q(*dir_ / "track.json") + " -q",
+        "aruco label --track " + Q(*dir_ / "track.json") + " --objects " + Q(*dir_ / "aruco_objects.json") + " -o " +
+            Q(lab) + " --depth " + Q(cap / "depth") + " -q"}) {
+    const auto run = RunGtforge(cmd);
+    ASSERT_EQ(run.exit_code, 0) << cmd << "\n" << run.output;
+  }
+  const ValidationReport r = Validate(lab);
+  EXPECT_GT(r.sink.tallies().at("pose_depth").items, 0);
+  for (const Finding& f : r.sink.findings()) {
+    EXPECT_TRUE(f.check == "pose_depth" || f.check == "pose_mask") << All(r);
+    if (f.check == "pose_depth") {
+      EXPECT_LT(f.numbers["p95_abs_residual_mm"].get<double>(), 5.0) << f.message;  // millimetres, not a gross error
+      EXPECT_NE(f.message.find("differs slightly"), std::string::npos) << f.message;
+    }
+  }
+  const auto lenient = RunGtforge("validate " + Q(lab) + " --exact off -q");
+  EXPECT_EQ(lenient.exit_code, 0) << lenient.output;
+}
+
 TEST_F(ValidateTest, ExitCodes) {
   TempDir empty;
   EXPECT_EQ(RunGtforge("validate " + Q(empty.path()) + " -q").exit_code, 1);

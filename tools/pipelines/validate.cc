@@ -98,8 +98,9 @@ ValidationReport RunValidate(const ValidateOptions& o, ProgressReporter& progres
   report.detection = kind.because;
   report.exact = resolved.exact;
   report.exact_because = o.exact_mode != "auto" ? "--exact " + o.exact_mode
-                         : resolved.exact       ? "auto: the folder holds a gtforge manifest (written by gtforge render)"
-                                                : "auto: no gtforge manifest (not written by gtforge render)";
+                         : resolved.exact       ? "auto: the folder holds a gtforge manifest, so its depth and masks are taken "
+                                                  "as rendered at the stored poses; --exact off for captured depth"
+                                                : "auto: no gtforge manifest";
   report.settings = {{"depth_tolerance_mm", o.depth_tolerance_mm}, {"depth_bias_mm", o.depth_bias_mm},
                      {"min_depth_share", o.min_depth_share}, {"min_iou", resolved.min_mask_iou},
                      {"exact", resolved.exact}, {"exact_depth_residual_mm", o.exact_depth_residual_mm},
