@@ -1,6 +1,6 @@
 // validate, BOP: the pictures of a frame for report.html. The overlay is the stored RGB (grey when
-// unreadable) with each re-rendered silhouette outlined in green and each stored mask outlined in
-// magenta: where they part, the pose or the mask is wrong. The depth difference maps stored -
+// unreadable) with each re-rendered silhouette outlined in green and, tinted red, the pixels where
+// a stored mask and its re-render disagree: there the pose or the mask is wrong. The depth difference maps stored -
 // rendered depth on the front-most annotated object: red = stored farther, blue = stored nearer,
 // saturated at 2x the depth tolerance, white = agreement, dark grey = no stored depth.
 #include <algorithm>
@@ -19,6 +19,17 @@ bool OnOutline(const Image8& m, int x, int y) {
   if (!m.at(x, y)) return false;
   return x == 0 || y == 0 || x == m.width - 1 || y == m.height - 1 || !m.at(x - 1, y) || !m.at(x + 1, y) ||
          !m.at(x, y - 1) || !m.at(x, y + 1);
+}
+
+// Blends red into the pixels where the stored mask and the re-render disagree.
+void TintDisagreement(Image8& img, const Image8& stored, const Image8& rendered) {
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x)
+      if ((stored.at(x, y) != 0) != (rendered.at(x, y) != 0)) {
+        img.at(x, y, 0) = static_cast<uint8_t>((img.at(x, y, 0) + 3 * 255) / 4);
+        img.at(x, y, 1) = static_cast<uint8_t>(img.at(x, y, 1) / 4);
+        img.at(x, y, 2) = static_cast<uint8_t>(img.at(x, y, 2) / 4);
+      }
 }
 
 void Paint(Image8& img, const Image8& mask, uint8_t r, uint8_t g, uint8_t b) {
@@ -67,11 +78,12 @@ FramePictures DrawBopFrame(const BopOnDisk& d, const BopModels& models, const Bo
   for (size_t g = 0; g < gt.size(); ++g) {
     try {
       const Image8 stored = MaskToBinary(ReadPng8(paths.MaskPath(s.dir, frame.im_id, static_cast<int>(g))));
-      if (stored.width == W && stored.height == H && stored.channels == 1) Paint(out.overlay, stored, 255, 0, 255);
+      if (stored.width == W && stored.height == H && stored.channels == 1)
+        TintDisagreement(out.overlay, stored, render.silhouettes[g].mask);
     } catch (const std::exception&) {
     }
-    Paint(out.overlay, render.silhouettes[g].mask, 0, 255, 0);
   }
+  for (size_t g = 0; g < gt.size(); ++g) Paint(out.overlay, render.silhouettes[g].mask, 0, 255, 0);
   out.depth_difference = Image8(W, H, 3, 0);
   Image16 depth;
   try {

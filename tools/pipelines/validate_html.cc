@@ -83,7 +83,7 @@ std::string ValidationReportHtml(const ValidationReport& r, const BopReportPictu
   h += "</table>";
   if (!pictures.empty()) {
     h += "<h2>Worst frames</h2><p>Left: stored RGB, re-rendered silhouettes outlined in <b style=color:#0a0>green</b>, "
-         "stored masks in <b style=color:#c0c>magenta</b>. Right: stored - rendered depth (red: stored farther, blue: "
+         "pixels where a stored mask and its re-render disagree tinted <b style=color:#c00>red</b>. Right: stored - rendered depth (red: stored farther, blue: "
          "nearer, saturated at 2x the tolerance; white: agreement).</p>";
     for (const BopFramePicture& p : pictures) {
       h += "<h3>" + Escape(p.split) + " scene " + std::to_string(p.scene_id) + " im " + std::to_string(p.im_id) + "</h3>";
