@@ -65,8 +65,9 @@ void AddValidateCommand(CLI::App& app, int& exit_code) {
       "Pose checks: each GT object is re-rendered at its pose with gtforge's Embree renderer (pixel centres at integer\n"
       "(u, v), OpenCV); per GT: the share of mask_visib pixels whose stored depth is within --depth-tolerance of the\n"
       "render, the median offset (--depth-bias), and the IoU of stored mask / mask_visib with the render (--min-iou).\n"
-      "Exact mode (--exact, on by default for folders `gtforge render` wrote) tightens both for synthetic data, where\n"
-      "depth and masks come from a renderer at the stored poses: it catches a pose rotated by 1 degree.\n"
+      "Exact mode (--exact; auto: on for folders gtforge wrote, i.e. with a gtforge manifest) tightens both for data\n"
+      "whose depth and masks were rendered at the stored poses: it catches a pose rotated by 1 degree. Use\n"
+      "--exact off for captured depth (e.g. `aruco label --depth` on a real capture).\n"
       "A failing mask is diagnosed: swapped with another GT, offset by whole pixels, or OpenGL pixel centres.\n"
       "--fix rewrites only derivable files, atomically, keeping the old one as *.bak; never images or poses.\n"
       "Exit codes: 0 clean, 3 problems found, 1 unreadable input (not a dataset), 2 usage error.");

@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,10 @@ Finding MakeFinding(const std::string& check, const std::string& file, const std
 // Reads every annotation file it can, recording layout / schema / ids / rotation / intrinsics /
 // depth_scale findings. Throws std::runtime_error only when `root` is not a BOP dataset at all.
 BopOnDisk ReadBopAnnotations(const std::filesystem::path& root, FindingSink& sink);
+
+// Ids across the scene's files (validate_bop_ids.cc); sets s.rgb_ext, has_depth, has_masks.
+// `known_objects`: obj_ids with a model file and a models_info entry.
+void CheckSceneIds(const BopOnDisk& d, BopSceneOnDisk& s, const std::set<int>& known_objects, FindingSink& sink);
 
 // The loaded models: obj_id -> index in `library`.
 struct BopModels {
