@@ -36,5 +36,8 @@ void AddCodecsBench(CLI::App& bench, int& exit_code);
 // eval-pose: BOP19 pose errors/s per type over a rendered dataset, VSD against its renders alone,
 // the whole error pass on 1 and N threads.
 void AddEvalPoseBench(CLI::App& bench, int& exit_code);
+// validate: frames validated/s (every check, GT re-rendered) against the render pass of the same
+// frames in the same run.
+void AddValidateBench(CLI::App& bench, int& exit_code);
 
 }  // namespace gtforge

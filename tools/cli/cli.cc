@@ -46,6 +46,7 @@ int RunCli(int argc, char** argv) {
   AddArucoCommand(app, exit_code);
   AddMergeCommand(app, exit_code);
   AddSlurmCommand(app, exit_code);
+  AddValidateCommand(app, exit_code);
   AddBenchCommand(app, exit_code);
   try {
     app.parse(argc, argv);

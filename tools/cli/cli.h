@@ -28,5 +28,6 @@ void AddScannetImagesCommand(CLI::App& scannet, int& exit_code);
 void AddArucoCommand(CLI::App& app, int& exit_code);
 void AddMergeCommand(CLI::App& app, int& exit_code);  // tools/cli/merge_command.cc
 void AddSlurmCommand(CLI::App& app, int& exit_code);  // tools/cli/slurm_command.cc
+void AddValidateCommand(CLI::App& app, int& exit_code);
 
 }  // namespace gtforge

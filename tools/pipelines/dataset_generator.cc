@@ -12,6 +12,7 @@
 #include "annotate/gt_info.h"
 #include "annotate/model_info.h"
 #include "annotate/placement.h"
+#include "annotate/test_targets.h"
 #include "formats/atomic_file.h"
 #include "formats/bop_io.h"
 #include "formats/dataset_paths.h"
@@ -168,11 +169,7 @@ RenderedFrame DatasetGenerator::Render(const ScenePlan& plan, const SceneRays& r
 void DatasetGenerator::AddFrame(const ScenePlan& plan, int im, std::vector<GtInfo> gt_info, BopScene& bop,
                                 std::vector<TestTarget>& targets) const {
   std::vector<GtPose> gt = Poses(plan, im);
-  std::map<int, int> visible_per_obj;
-  for (size_t g = 0; g < gt.size(); ++g) {
-    if (gt_info.at(g).visib_fract >= 0.1) ++visible_per_obj[gt[g].obj_id];
-  }
-  for (const auto& [obj_id, count] : visible_per_obj) targets.push_back({plan.scene_id, im, obj_id, count});
+  for (const TestTarget& t : TestTargetsOfImage(plan.scene_id, im, gt, gt_info)) targets.push_back(t);
   bop.camera[im] = Camera(plan, im);
   bop.gt[im] = std::move(gt);
   bop.gt_info[im] = std::move(gt_info);
