@@ -16,6 +16,22 @@
 namespace gtforge::mesh_io {
 namespace {
 
+// Metallic-roughness factors of `mat`: glTF-style factors when the file has them, else MTL's
+// Ns (Blinn-Phong exponent n -> Beckmann alpha sqrt(2 / (n + 2)), roughness = sqrt(alpha)) and
+// Ks (Blender's OBJ exporter writes its "specular" there), clamped to [0, 1].
+void ReadPbrFactors(const aiMaterial& mat, MeshPart& part) {
+  const auto unit = [](float v) { return std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : 0.0f; };
+  float v = 0;
+  aiColor4D ks;
+  if (mat.Get(AI_MATKEY_ROUGHNESS_FACTOR, v) == AI_SUCCESS) {
+    part.roughness = unit(v);
+  } else if (mat.Get(AI_MATKEY_SHININESS, v) == AI_SUCCESS && std::isfinite(v) && v >= 0) {
+    part.roughness = unit(std::sqrt(std::sqrt(2.0f / (v + 2.0f))));
+  }
+  if (mat.Get(AI_MATKEY_METALLIC_FACTOR, v) == AI_SUCCESS) part.metallic = unit(v);
+  if (mat.Get(AI_MATKEY_COLOR_SPECULAR, ks) == AI_SUCCESS) part.specular = unit(std::max({ks.r, ks.g, ks.b}));
+}
+
 Image8 FromTexels(const aiTexture& t) {  // uncompressed embedded texture, BGRA texels
   Image8 out(static_cast<int>(t.mWidth), static_cast<int>(t.mHeight), 3);
   for (unsigned y = 0; y < t.mHeight; ++y)
@@ -140,6 +156,7 @@ std::vector<MeshPart> ReadAssimpParts(const std::filesystem::path& path, std::ve
           (mat.Get(AI_MATKEY_COLOR_DIFFUSE, c) == AI_SUCCESS || mat.Get(AI_MATKEY_BASE_COLOR, c) == AI_SUCCESS)) {
         part.has_material = true;
         part.diffuse = Eigen::Vector3f(c.r, c.g, c.b).cwiseMax(0.0f).cwiseMin(1.0f);
+        ReadPbrFactors(mat, part);
       }
       if (in.HasTextureCoords(0)) {
         part.texture = textures.Get(mat, &part.texture_key);

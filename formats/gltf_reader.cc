@@ -209,6 +209,8 @@ class GltfReader {
         factor = Eigen::Vector3f(float(pbr.baseColorFactor[0]), float(pbr.baseColorFactor[1]), float(pbr.baseColorFactor[2]));
       part.has_material = true;
       part.diffuse = factor;
+      part.roughness = static_cast<float>(std::clamp(pbr.roughnessFactor, 0.0, 1.0));
+      part.metallic = static_cast<float>(std::clamp(pbr.metallicFactor, 0.0, 1.0));
       const int ti = pbr.baseColorTexture.index;
       if (ti >= 0 && ti < int(m_.textures.size())) tex_image = m_.textures[ti].source;
       tex_coord = pbr.baseColorTexture.texCoord;

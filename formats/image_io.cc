@@ -10,6 +10,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <opencv2/core.hpp>
@@ -245,41 +246,49 @@ Image16 ReadPng16(const fs::path& path) {
   return out;
 }
 
-void WriteExrDepth(const fs::path& path, const ImageF& depth) {
-  CheckShape(path, depth.width, depth.height, depth.channels, depth.data.size());
-  if (depth.channels != 1) Fail(path, "EXR depth must have 1 channel, got " + std::to_string(depth.channels));
+namespace {
+
+// `image`'s channels as FLOAT channels `names` of a ZIP-compressed EXR.
+void WriteExrChannels(const fs::path& path, const ImageF& image, const std::vector<const char*>& names) {
   MemoryOStream out(path.string());
   try {
-    Imf::Header header(depth.width, depth.height);
+    Imf::Header header(image.width, image.height);
     header.compression() = Imf::ZIP_COMPRESSION;
-    header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
     Imf::FrameBuffer fb;
-    fb.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(const_cast<float*>(depth.data.data())),
-                              sizeof(float), sizeof(float) * depth.width));
+    for (size_t k = 0; k < names.size(); ++k) {
+      header.channels().insert(names[k], Imf::Channel(Imf::FLOAT));
+      fb.insert(names[k], Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(const_cast<float*>(image.data.data() + k)),
+                                     sizeof(float) * names.size(), sizeof(float) * names.size() * image.width));
+    }
     Imf::OutputFile file(out, header, 1);
     file.setFrameBuffer(fb);
-    file.writePixels(depth.height);
+    file.writePixels(image.height);
   } catch (const std::exception& e) {
     Fail(path, std::string("EXR encoding failed: ") + e.what());
   }
   WriteFileAtomic(path, out.data());
 }
 
-ImageF ReadExrDepth(const fs::path& path) {
+// Channels `names` of an EXR (HALF or FLOAT) as a float image; each must exist.
+ImageF ReadExrChannels(const fs::path& path, const std::vector<const char*>& names) {
   if (!fs::exists(path)) Fail(path, "file not found");
   MemoryIStream in(path.string(), ReadFileBytes(path));
   try {
     Imf::InputFile file(in, 1);
     const Imath::Box2i dw = file.header().dataWindow();
-    if (!file.header().channels().findChannel("Z")) Fail(path, "EXR has no channel \"Z\"");
+    for (const char* name : names)
+      if (!file.header().channels().findChannel(name)) Fail(path, std::string("EXR has no channel \"") + name + "\"");
     const int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
-    ImageF out(w, h, 1);
-    // The slice base is offset so that pixel (min.x, min.y) lands at data[0].
-    char* base = reinterpret_cast<char*>(out.data.data()) -
-                 (static_cast<ptrdiff_t>(dw.min.x) + static_cast<ptrdiff_t>(dw.min.y) * w) *
-                     static_cast<ptrdiff_t>(sizeof(float));
+    const int c = static_cast<int>(names.size());
+    ImageF out(w, h, c);
     Imf::FrameBuffer fb;
-    fb.insert("Z", Imf::Slice(Imf::FLOAT, base, sizeof(float), sizeof(float) * w));
+    for (int k = 0; k < c; ++k) {
+      // The slice base is offset so that pixel (min.x, min.y) lands at data[k].
+      char* base = reinterpret_cast<char*>(out.data.data() + k) -
+                   (static_cast<ptrdiff_t>(dw.min.x) + static_cast<ptrdiff_t>(dw.min.y) * w) *
+                       static_cast<ptrdiff_t>(sizeof(float) * c);
+      fb.insert(names[k], Imf::Slice(Imf::FLOAT, base, sizeof(float) * c, sizeof(float) * c * w));
+    }
     file.setFrameBuffer(fb);
     file.readPixels(dw.min.y, dw.max.y);
     return out;
@@ -289,6 +298,50 @@ ImageF ReadExrDepth(const fs::path& path) {
   } catch (const std::exception& e) {
     Fail(path, std::string("cannot read EXR: ") + e.what());
   }
+}
+
+}  // namespace
+
+void WriteExrDepth(const fs::path& path, const ImageF& depth) {
+  CheckShape(path, depth.width, depth.height, depth.channels, depth.data.size());
+  if (depth.channels != 1) Fail(path, "EXR depth must have 1 channel, got " + std::to_string(depth.channels));
+  WriteExrChannels(path, depth, {"Z"});
+}
+
+ImageF ReadExrDepth(const fs::path& path) { return ReadExrChannels(path, {"Z"}); }
+
+void WriteExrRgb(const fs::path& path, const ImageF& rgb) {
+  CheckShape(path, rgb.width, rgb.height, rgb.channels, rgb.data.size());
+  if (rgb.channels != 3) Fail(path, "EXR RGB must have 3 channels, got " + std::to_string(rgb.channels));
+  WriteExrChannels(path, rgb, {"R", "G", "B"});
+}
+
+ImageF ReadRadianceMap(const fs::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  ImageF out;
+  if (ext == ".exr") {
+    out = ReadExrChannels(path, {"R", "G", "B"});
+  } else if (ext == ".hdr") {
+    if (!fs::exists(path)) Fail(path, "file not found");
+    const cv::Mat m = cv::imread(path.string(), cv::IMREAD_ANYDEPTH | cv::IMREAD_COLOR);
+    if (m.empty() || m.type() != CV_32FC3) Fail(path, "cannot decode as a Radiance .hdr image");
+    out = ImageF(m.cols, m.rows, 3);
+    for (int y = 0; y < m.rows; ++y)
+      for (int x = 0; x < m.cols; ++x)
+        for (int k = 0; k < 3; ++k) out.at(x, y, k) = m.at<cv::Vec3f>(y, x)[2 - k];  // BGR -> RGB
+  } else {
+    Fail(path, "expected an .exr or .hdr radiance map, got extension \"" + ext + "\"");
+  }
+  if (out.width < 2 || out.height < 1) Fail(path, "radiance map is too small (" + std::to_string(out.width) + "x" + std::to_string(out.height) + ")");
+  for (size_t i = 0; i < out.data.size(); ++i) {
+    if (!std::isfinite(out.data[i]) || out.data[i] < 0 || out.data[i] > 1e9f) {
+      const size_t px = i / 3;
+      Fail(path, "pixel (" + std::to_string(px % out.width) + ", " + std::to_string(px / out.width) +
+                     ") has radiance " + std::to_string(out.data[i]) + "; expected a finite value in [0, 1e9]");
+    }
+  }
+  return out;
 }
 
 Image16 QuantizeDepth(const ImageF& depth_m, double unit_mm) {

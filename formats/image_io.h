@@ -37,5 +37,10 @@ Image16 ReadPng16(const std::filesystem::path& path);
 void WriteExrDepth(const std::filesystem::path& path, const ImageF& depth);
 // Reads channel "Z" of an EXR (HALF or FLOAT); a file without "Z" is an error.
 ImageF ReadExrDepth(const std::filesystem::path& path);
+// 3-channel float EXR with channels "R", "G", "B" (ZIP), e.g. an environment map.
+void WriteExrRgb(const std::filesystem::path& path, const ImageF& rgb);
+// A linear RGB radiance map (environment): channels R, G, B of an .exr (HALF or FLOAT) or a
+// Radiance .hdr through OpenCV; every value must be finite and in [0, 1e9].
+ImageF ReadRadianceMap(const std::filesystem::path& path);
 
 }  // namespace gtforge

@@ -62,7 +62,12 @@ TriangleMesh MergeParts(const std::vector<MeshPart>& parts, std::vector<std::str
   if (textured_mesh) {
     mesh.texture = *textured->texture;
   }
-  if (with_material) mesh.base_color = with_material->diffuse;
+  if (with_material) {
+    mesh.base_color = with_material->diffuse;
+    mesh.roughness = with_material->roughness;
+    mesh.metallic = with_material->metallic;
+    mesh.specular = with_material->specular;
+  }
 
   for (size_t i = 0; i < parts.size(); ++i) {
     const MeshPart& p = parts[i];

@@ -20,6 +20,7 @@ struct MeshPart {
   std::string texture_key;                    // identifies the texture among parts
   Eigen::Vector3f diffuse{0.7f, 0.7f, 0.7f};  // material colour
   bool has_material = false;
+  float roughness = 0.5f, metallic = 0.0f, specular = 0.5f;  // metallic-roughness factors
 };
 
 // Decodes PNG/JPEG/... bytes to RGB 8-bit; empty image when OpenCV cannot decode them.

@@ -319,6 +319,116 @@ CameraSpec ParseCameras(const Node& n) {
   return c;
 }
 
+
+// A [lo, hi] range inside [min, max].
+Eigen::Vector2d Range(const Node& n, double min, double max) {
+  n.Numbers(2);
+  const Eigen::Vector2d r(n.At(0).InRange(min, max), n.At(1).InRange(min, max));
+  if (r[0] > r[1]) n.Fail("min must be <= max, got [" + Num(r[0]) + ", " + Num(r[1]) + "]");
+  return r;
+}
+
+MaterialSpec ParseMaterial(const Node& n) {
+  n.Object({"base_color", "roughness", "metallic", "specular", "color_jitter", "roughness_range",
+            "metallic_range"});
+  MaterialSpec m;
+  if (n.Has("base_color")) m.base_color = n["base_color"].Color();
+  if (n.Has("roughness")) m.roughness = n["roughness"].InRange(0, 1);
+  if (n.Has("metallic")) m.metallic = n["metallic"].InRange(0, 1);
+  if (n.Has("specular")) m.specular = n["specular"].InRange(0, 1);
+  if (n.Has("color_jitter")) m.color_jitter = n["color_jitter"].InRange(0, 1);
+  if (n.Has("roughness_range")) m.roughness_range = Range(n["roughness_range"], 0, 1);
+  if (n.Has("metallic_range")) m.metallic_range = Range(n["metallic_range"], 0, 1);
+  if (m.roughness && m.roughness_range) n.Fail("give roughness or roughness_range, not both");
+  if (m.metallic && m.metallic_range) n.Fail("give metallic or metallic_range, not both");
+  return m;
+}
+
+// A unit direction from 3 numbers (not all 0).
+Eigen::Vector3d Direction(const Node& n) {
+  const Eigen::Vector3d v = n.Vec3();
+  if (!(v.norm() > 1e-9)) n.Fail("expected a non-zero direction, got [0, 0, 0]");
+  return v.normalized();
+}
+
+LightSpec ParseLight(const Node& l) {
+  LightSpec light;
+  std::string type = "point";
+  if (l.Has("type")) {
+    type = l["type"].String();
+    if (type == "point") light.type = LightType::kPoint;
+    else if (type == "spot") light.type = LightType::kSpot;
+    else if (type == "quad") light.type = LightType::kQuad;
+    else l["type"].Fail("unknown light type " + Quote(type) + " (valid types: point, spot, quad)");
+  }
+  std::vector<std::string> keys = {"type", "position", "intensity", "color"};
+  if (light.type != LightType::kPoint) keys.push_back("direction");
+  if (light.type == LightType::kSpot) keys.insert(keys.end(), {"cone_deg", "falloff_deg"});
+  if (light.type == LightType::kQuad) keys.push_back("size");
+  l.Object(keys);
+  if (l.Has("position")) light.position = l["position"].Vec3();
+  if (l.Has("intensity")) {
+    l["intensity"].NonNegative();
+    light.intensity = l["intensity"].InRange(0, kMaxIntensity);
+  }
+  if (l.Has("color")) light.color = l["color"].Color();
+  if (l.Has("direction")) light.direction = Direction(l["direction"]);
+  if (l.Has("cone_deg")) light.cone_deg = l["cone_deg"].Double(0, 90, true, false);
+  if (l.Has("falloff_deg")) light.falloff_deg = l["falloff_deg"].Double(0, 90, false, false);
+  if (light.type == LightType::kSpot && light.falloff_deg > light.cone_deg)
+    l.Fail("falloff_deg must be <= cone_deg, got " + Num(light.falloff_deg) + " > " + Num(light.cone_deg));
+  if (l.Has("size")) light.size = l["size"].PositiveVec2();
+  return light;
+}
+
+void ParseRender(const Node& n, const fs::path& base_dir, RenderSpec& r) {
+  const std::vector<std::string> path_keys = {"spp", "max_bounces", "exposure", "clamp", "denoise",
+                                              "environment"};
+  std::vector<std::string> keys = {"mode", "supersample", "normals", "depth_exr"};
+  keys.insert(keys.end(), path_keys.begin(), path_keys.end());
+  n.Object(keys);
+  if (n.Has("mode")) {
+    const std::string mode = n["mode"].String();
+    if (mode == "fast") r.mode = RenderMode::kFast;
+    else if (mode == "path") r.mode = RenderMode::kPath;
+    else n["mode"].Fail("unknown render mode " + Quote(mode) + " (valid modes: fast, path)");
+  }
+  if (r.mode == RenderMode::kFast) {
+    for (const std::string& key : path_keys)
+      if (n.Has(key.c_str())) n[key.c_str()].Fail("needs \"mode\": \"path\"");
+  } else if (n.Has("supersample")) {
+    n["supersample"].Fail("is for mode fast; mode path anti-aliases through spp");
+  }
+  if (n.Has("supersample")) r.supersample = n["supersample"].Int(1, 8);
+  if (n.Has("normals")) r.normals = n["normals"].Bool();
+  if (n.Has("depth_exr")) r.depth_exr = n["depth_exr"].Bool();
+  if (n.Has("spp")) r.spp = n["spp"].Int(1, 65536);
+  if (n.Has("max_bounces")) r.max_bounces = n["max_bounces"].Int(0, 64);
+  if (n.Has("exposure")) r.exposure = n["exposure"].InRange(-20, 20);
+  if (n.Has("clamp")) r.clamp = n["clamp"].InRange(0, kMaxIntensity);
+  if (n.Has("denoise")) r.denoise = n["denoise"].Bool();
+  if (n.Has("environment")) {
+    const Node e = n["environment"];
+    e.Object({"color", "map", "intensity", "rotation_deg"});
+    if (e.Has("color") && e.Has("map")) e.Fail("give color or map, not both");
+    if (e.Has("color")) {
+      const Node c = e["color"];
+      c.Numbers(3);
+      Eigen::Vector3f v;
+      for (int i = 0; i < 3; ++i) v[i] = static_cast<float>(c.At(i).InRange(0, kMaxIntensity));
+      r.environment.color = v;
+    }
+    if (e.Has("map")) {
+      r.environment.map = e["map"].File(base_dir);
+      std::string ext = fs::path(r.environment.map).extension().string();
+      std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+      if (ext != ".exr" && ext != ".hdr") e["map"].Fail("expected an equirect .exr or .hdr file, got " + Quote(ext));
+    }
+    if (e.Has("intensity")) r.environment.intensity = e["intensity"].InRange(0, kMaxIntensity);
+    if (e.Has("rotation_deg")) r.environment.rotation_deg = e["rotation_deg"].InRange(-360, 360);
+  }
+}
+
 }  // namespace
 
 SceneSpec ParseSceneSpecJson(const json& spec, const fs::path& base_dir,
@@ -345,6 +455,12 @@ SceneSpec ParseSceneSpecJson(const json& spec, const fs::path& base_dir,
   }
   root.Require("camera");
   s.camera = ParseCamera(root["camera"]);
+  if (root.Has("render")) ParseRender(root["render"], base_dir, s.render);
+  const bool path_mode = s.render.mode == RenderMode::kPath;
+  const auto material = [&](const Node& n) {
+    if (!path_mode) n.Fail("materials need \"render\": {\"mode\": \"path\"}");
+    return ParseMaterial(n);
+  };
   if (root.Has("depth_scale")) {
     root["depth_scale"].Positive();
     s.depth_scale = root["depth_scale"].InRange(kMinDepthScale, kMaxDepthScale);
@@ -357,7 +473,7 @@ SceneSpec ParseSceneSpecJson(const json& spec, const fs::path& base_dir,
   std::map<int, size_t> model_index;
   for (size_t i = 0; i < models.j().size(); ++i) {
     const Node m = models.At(i);
-    m.Object({"obj_id", "path", "scale", "scannet_label"});
+    m.Object({"obj_id", "path", "scale", "scannet_label", "material"});
     m.Require("obj_id");
     m.Require("path");
     ModelSpec ms;
@@ -376,6 +492,7 @@ SceneSpec ParseSceneSpecJson(const json& spec, const fs::path& base_dir,
       ms.scannet_label = m["scannet_label"].String();
       if (ms.scannet_label.empty()) m["scannet_label"].Fail("expected a ScanNet raw category, got \"\"");
     }
+    if (m.Has("material")) ms.material = material(m["material"]);
     s.models.push_back(ms);
   }
   std::string model_ids;
@@ -391,7 +508,7 @@ SceneSpec ParseSceneSpecJson(const json& spec, const fs::path& base_dir,
     const Node ds = root["distractors"];
     for (size_t i = 0; i < ds.Array(); ++i) {
       const Node d = ds.At(i);
-      d.Object({"path", "scale"});
+      d.Object({"path", "scale", "material"});
       d.Require("path");
       DistractorSpec dspec;
       dspec.path = d["path"].File(base_dir);
@@ -399,6 +516,7 @@ SceneSpec ParseSceneSpecJson(const json& spec, const fs::path& base_dir,
         d["scale"].Positive();
         dspec.scale = d["scale"].InRange(kMinScale, kMaxScale);
       }
+      if (d.Has("material")) dspec.material = material(d["material"]);
       s.distractors.push_back(dspec);
     }
   }
@@ -408,11 +526,12 @@ SceneSpec ParseSceneSpecJson(const json& spec, const fs::path& base_dir,
     if (n.j().is_null() || (n.j().is_boolean() && !n.j().get<bool>())) {
       s.has_support = false;
     } else if (!n.j().is_boolean()) {  // true keeps the defaults
-      n.Object({"visible", "size", "color", "texture"});
+      n.Object({"visible", "size", "color", "texture", "material"});
       if (n.Has("visible")) s.support.visible = n["visible"].Bool();
       if (n.Has("size")) s.support.size = n["size"].PositiveVec2();
       if (n.Has("color")) s.support.color = n["color"].Color();
       if (n.Has("texture")) s.support.texture = n["texture"].File(base_dir);
+      if (n.Has("material")) s.support.material = material(n["material"]);
     }
   }
 
@@ -469,15 +588,11 @@ SceneSpec ParseSceneSpecJson(const json& spec, const fs::path& base_dir,
   if (root.Has("lights")) {
     const Node ls = root["lights"];
     for (size_t i = 0; i < ls.Array(); ++i) {
-      const Node l = ls.At(i);
-      l.Object({"position", "intensity"});
-      LightSpec light;
-      if (l.Has("position")) light.position = l["position"].Vec3();
-      if (l.Has("intensity")) {
-        l["intensity"].NonNegative();
-        light.intensity = l["intensity"].InRange(0, kMaxIntensity);
-      }
-      s.lights.push_back(light);
+      s.lights.push_back(ParseLight(ls.At(i)));
+      if (!path_mode && s.lights.back().type != LightType::kPoint)
+        ls.At(i)["type"].Fail("spot and quad lights need \"render\": {\"mode\": \"path\"}");
+      if (!path_mode && ls.At(i).Has("color"))
+        ls.At(i)["color"].Fail("light colours need \"render\": {\"mode\": \"path\"}");
     }
   } else {
     s.lights.push_back(LightSpec{});  // no "lights" key: one default light
@@ -492,13 +607,6 @@ SceneSpec ParseSceneSpecJson(const json& spec, const fs::path& base_dir,
       const Node imgs = n["images"];
       for (size_t i = 0; i < imgs.Array(); ++i) s.background.images.push_back(imgs.At(i).File(base_dir));
     }
-  }
-  if (root.Has("render")) {
-    const Node n = root["render"];
-    n.Object({"supersample", "normals", "depth_exr"});
-    if (n.Has("supersample")) s.render.supersample = n["supersample"].Int(1, 8);
-    if (n.Has("normals")) s.render.normals = n["normals"].Bool();
-    if (n.Has("depth_exr")) s.render.depth_exr = n["depth_exr"].Bool();
   }
   return s;
 }

@@ -18,6 +18,10 @@ struct TriangleMesh {
   std::vector<Eigen::Vector2f> uvs;              // empty or one per vertex; v = 0 at the image top
   Image8 texture;                                // RGB texture sampled by `uvs`; empty if none
   Eigen::Vector3f base_color{0.7f, 0.7f, 0.7f};  // diffuse colour when there is no other
+  // Metallic-roughness material (glTF 2.0 factors, OBJ/MTL Ns and Ks), used by the path tracer.
+  float roughness = 0.5f;  // perceptual roughness in [0, 1] (GGX alpha = roughness^2)
+  float metallic = 0.0f;   // 0 dielectric .. 1 metal
+  float specular = 0.5f;   // dielectric reflectance at normal incidence = 0.08 * specular
 
   // Throws std::invalid_argument with `name` and the reason: no faces, non-finite vertices,
   // face indices out of range, colour/uv arrays of the wrong size.

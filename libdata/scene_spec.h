@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,16 +14,27 @@
 
 namespace gtforge {
 
+// Metallic-roughness material overrides of one mesh for render mode "path" (unset: the mesh
+// file's factors), and seeded randomisation per placed object (ranges drawn per scene).
+struct MaterialSpec {
+  std::optional<Eigen::Vector3f> base_color;  // replaces the file's texture / colours
+  std::optional<double> roughness, metallic, specular;  // each in [0, 1]
+  double color_jitter = 0;                            // each channel x (1 + U(-j, j)), j in [0, 1]
+  std::optional<Eigen::Vector2d> roughness_range, metallic_range;  // U(lo, hi) per object
+};
+
 struct ModelSpec {
   int obj_id = 0;         // BOP obj_id, unique, > 0
   std::string path;       // mesh file (anything formats/mesh_io.h loads)
   double scale = 1.0;     // file units -> metres (0.001 for a mesh in millimetres)
   std::string scannet_label;  // ScanNet raw category (render --layout scannet); empty if not given
+  MaterialSpec material;
 };
 
 struct DistractorSpec {   // rendered, occludes, never annotated
   std::string path;
   double scale = 1.0;
+  MaterialSpec material;
 };
 
 struct ObjectPose {       // an object at an explicit pose
@@ -47,6 +59,7 @@ struct SupportSpec {       // the plane z = 0 the objects rest on
   Eigen::Vector2d size{1.0, 1.0};
   Eigen::Vector3f color{0.55f, 0.55f, 0.5f};
   std::string texture;     // optional image path mapped over the plane
+  MaterialSpec material;
 };
 
 enum class CameraMode { kExplicit, kOrbit, kHemisphere };
@@ -62,9 +75,20 @@ struct CameraSpec {
   double jitter_deg = 0;                     // kOrbit/kHemisphere: random rotation of the view
 };
 
+// Render mode "fast" takes only point lights (Lambert factor `intensity`, no distance falloff);
+// mode "path" takes all types with physical units: point/spot radiant intensity
+// color * intensity (W/sr, falling off as 1/r^2), quad emitted radiance color * intensity.
+enum class LightType { kPoint, kSpot, kQuad };
+
 struct LightSpec {
-  Eigen::Vector3d position{0, 0, 2};  // world, metres; a point light
+  LightType type = LightType::kPoint;
+  Eigen::Vector3d position{0, 0, 2};  // world, metres; the quad's centre
   double intensity = 0.8;
+  Eigen::Vector3f color{1, 1, 1};
+  Eigen::Vector3d direction{0, 0, -1};  // spot axis / quad normal (the side that emits), unit
+  double cone_deg = 30;                 // spot: half angle of the cone
+  double falloff_deg = 5;               // spot: smooth edge inside the cone
+  Eigen::Vector2d size{0.3, 0.3};       // quad: metres
 };
 
 struct BackgroundSpec {
@@ -72,7 +96,24 @@ struct BackgroundSpec {
   std::vector<std::string> images;  // if set, one drawn per frame, resized to the image
 };
 
+// Distant light of render mode "path": a uniform colour or an equirect map (z up, u = 0 at +x).
+struct EnvironmentSpec {
+  std::optional<Eigen::Vector3f> color;  // radiance; default: the spec's ambient as grey
+  std::string map;                       // .exr / .hdr, linear RGB radiance
+  double intensity = 1;
+  double rotation_deg = 0;               // about world z
+};
+
+enum class RenderMode { kFast, kPath };
+
 struct RenderSpec {
+  RenderMode mode = RenderMode::kFast;  // fast: Lambert + hard shadows; path: path tracer
+  int spp = 64;            // path: samples per pixel
+  int max_bounces = 4;     // path: surface interactions after the first
+  double exposure = 0;     // path: stops (x 2^exposure) before sRGB encoding
+  double clamp = 10;       // path: max radiance of one indirect sample (0 = off), as Cycles
+  bool denoise = false;    // path: edge-aware a-trous filter (rgb_noisy/ keeps the raw image)
+  EnvironmentSpec environment;
   int supersample = 1;     // S x S RGB samples per pixel (depth/masks: always the centre ray)
   bool normals = false;    // also write camera-frame normals
   bool depth_exr = false;  // also write float32 EXR depth in metres

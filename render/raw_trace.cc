@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 
 #include "libdata/parallel.h"
 #include "render/pinhole_packets.h"
 #include "render/ray_check.h"
+#include "render/ray_scene_impl.h"
 
 namespace gtforge {
 
@@ -28,6 +30,26 @@ int64_t TraceRawPrimaryRays(const RayScene& scene, const PinholeCamera& camera,
         TraceBlock(rtc, wc, bx, by, W, H, rh, valid);
         for (int i = 0; i < 16; ++i) hits += valid[i] && rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
       }
+    }
+    total += hits;
+  });
+  return total;
+}
+
+int64_t TraceRawIncoherentRays(const RayScene& scene, const std::vector<Eigen::Vector3f>& origins,
+                               const std::vector<Eigen::Vector3f>& directions, int threads) {
+  constexpr int kBatch = 4096;
+  const int n = static_cast<int>(std::min(origins.size(), directions.size()));
+  const RTCScene rtc = scene.impl().scene.get();
+  std::atomic<int64_t> total{0};
+  ParallelFor((n + kBatch - 1) / kBatch, threads, [&](int batch) {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    int64_t hits = 0;
+    for (int i = batch * kBatch; i < std::min(n, (batch + 1) * kBatch); ++i) {
+      RTCRayHit rh = MakeRayHit(origins[i], directions[i], 0.f, INFINITY);
+      rtcIntersect1(rtc, &context, &rh);
+      hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
     }
     total += hits;
   });

@@ -36,6 +36,8 @@ struct FrameBuffers {
   ImageI instance;   // RayScene instance index of the first hit; -1 where nothing is hit
   Image8 rgb;        // 3 channels, if options.rgb
   ImageF normals;    // 3 channels, if options.normals; 0 where nothing is hit
+  Image8 rgb_noisy;  // render mode "path" with denoise: rgb before denoising
+  double rgb_noise = -1;  // render mode "path": PathTraceResult::noise of rgb; -1 otherwise
 };
 
 // Renders one frame; the work is split over 16x16 tiles on options.threads threads and the

@@ -34,4 +34,8 @@ void AddArucoBench(CLI::App& bench, int& exit_code);
 // vs libspng and OpenCV (libpng), the PLY reader vs assimp, NPY vs one fwrite/fread.
 void AddCodecsBench(CLI::App& bench, int& exit_code);
 
+// path: the path tracer (render mode "path") against raw Embree incoherent rays on the same
+// scene: Mpaths/s, Mrays/s and their ratio, seconds per frame at 16/64/256 spp.
+void AddPathBench(CLI::App& bench, int& exit_code);
+
 }  // namespace gtforge

@@ -131,6 +131,9 @@ void AddRenderCommand(CLI::App& app, int& exit_code) {
                 "%zu triangles per scene at most, %.2f s (%.1f frames/s)\n",
                 args->output.c_str(), s.scenes, s.frames, s.frames_resumed, spec.models.size(),
                 s.annotations, s.triangles, s.seconds, s.frames / std::max(s.seconds, 1e-9));
+    if (s.rgb_noise_max >= 0)
+      std::printf("path tracer: %d spp, noise (RMS standard error of the pixel means, linear) %.4f at most\n",
+                  spec.render.spp, s.rgb_noise_max);
     if (args->fruxel)
       std::printf("fruxel: %d scene(s), %d frame(s), %lld rays (%lld unbalanced), %.2f s (%.1f volumes/s)\n", f.scenes,
                   f.frames, f.rays, f.unbalanced_rays, f.seconds, f.frames / std::max(f.seconds, 1e-9));

@@ -21,6 +21,7 @@
 #include "formats/sixd_io.h"
 #include "libdata/parallel.h"
 #include "libdata/random.h"
+#include "render/denoise.h"
 
 namespace gtforge {
 
@@ -76,6 +77,7 @@ DatasetGenerator::DatasetGenerator(SceneSpec spec) : spec_(std::move(spec)), lib
   if (!spec_.support.texture.empty()) plane.texture = ToRgb(ReadPng8(spec_.support.texture));
   all.push_back(std::move(plane));
   library_ = MeshLibrary(std::move(all));
+  if (spec_.render.mode == RenderMode::kPath) path_ = std::make_shared<PathRenderSetup>(MakePathRenderSetup(spec_));
 }
 
 ScenePlan DatasetGenerator::PlanScene(int scene_id) const {
@@ -136,8 +138,28 @@ std::vector<GtPose> DatasetGenerator::Poses(const ScenePlan& plan, int im_id) co
 
 FrameBuffers DatasetGenerator::RenderImages(const ScenePlan& plan, const RayScene& scene, int im_id,
                                             int threads) const {
-  return RenderFrame(scene, spec_.camera, plan.cam_from_world.at(im_id),
-                     FrameRenderOptions(plan.scene_id, im_id, threads));
+  RenderOptions o = FrameRenderOptions(plan.scene_id, im_id, threads);
+  if (!path_) return RenderFrame(scene, spec_.camera, plan.cam_from_world.at(im_id), o);
+  o.rgb = false;  // mode "path": the exact pass for depth and instances, RGB from the path tracer
+  FrameBuffers b = RenderFrame(scene, spec_.camera, plan.cam_from_world.at(im_id), o);
+  PathTraceResult r = PathTraceRgb(plan, scene, im_id, threads, o.background_image);
+  b.rgb_noise = r.noise;
+  if (spec_.render.denoise) {
+    b.rgb_noisy = std::move(r.rgb);
+    r.rgb = EncodeSrgb8(DenoiseATrous(r.radiance, r.albedo, r.normal, b.depth));
+  }
+  b.rgb = std::move(r.rgb);
+  return b;
+}
+
+PathTraceResult DatasetGenerator::PathTraceRgb(const ScenePlan& plan, const RayScene& scene, int im_id,
+                                               int threads, const Image8* background_image) const {
+  PathTraceOptions o = MakePathOptions(spec_, *path_, plan.scene_id, im_id, threads);
+  std::vector<const TriangleMesh*> meshes;
+  for (int i = 0; i < library_.size(); ++i) meshes.push_back(&library_.mesh(i));
+  o.materials = ResolveMaterials(plan.instances, meshes, MaterialSpecsByMesh(spec_), spec_.seed, plan.scene_id);
+  o.background_image = background_image;
+  return PathTraceFrame(scene, spec_.camera, plan.cam_from_world.at(im_id), o);
 }
 
 RenderedFrame DatasetGenerator::Render(const ScenePlan& plan, const RayScene& scene, int im_id,
@@ -168,6 +190,8 @@ void DatasetGenerator::WriteFrameImages(const DatasetPaths& paths, const fs::pat
     else WritePng(p, f.buffers.rgb, 1);
   });
   writes.push_back([&] { WritePng16(paths.DepthPath(scene_dir, im), QuantizeDepth(f.buffers.depth, spec_.depth_scale), 1); });
+  if (!f.buffers.rgb_noisy.empty())
+    writes.push_back([&] { WritePng(scene_dir / "rgb_noisy" / (paths.ImageStem(im) + ".png"), f.buffers.rgb_noisy, 1); });
   if (spec_.render.depth_exr)
     writes.push_back([&] { WriteExrDepth(scene_dir / "depth_exr" / (paths.ImageStem(im) + ".exr"), f.buffers.depth); });
   if (spec_.render.normals)
@@ -217,6 +241,7 @@ GenerationSummary DatasetGenerator::Run(const GeneratorOptions& o, ProgressRepor
         const RenderedFrame f = Render(plan, scene, im, o.threads);
         WriteFrameImages(paths, scene_dir, im, f, o);
         gt_info = f.gt_info;
+        if (f.buffers.rgb_noise >= 0) summary.rgb_noise_max = std::max(summary.rgb_noise_max, f.buffers.rgb_noise);
         WriteSceneGtInfo(record, {{im, gt_info}});  // the frame's scene_gt_info.json entry
       }
       std::map<int, int> visible_per_obj;

@@ -23,6 +23,7 @@
 #include "libdata/scene_spec.h"
 #include "render/ray_scene.h"
 #include "render/renderer.h"
+#include "tools/pipelines/path_setup.h"
 #include "tools/pipelines/progress.h"
 
 namespace gtforge {
@@ -47,6 +48,7 @@ struct GeneratorOptions {
 struct GenerationSummary {
   int scenes = 0, frames = 0, frames_resumed = 0, annotations = 0;
   size_t triangles = 0;  // in the largest scene, support plane included
+  double rgb_noise_max = -1;  // render mode "path": the largest PathTraceResult::noise of a frame
   double seconds = 0;
 };
 
@@ -78,6 +80,9 @@ class DatasetGenerator {
   RenderedFrame Render(const ScenePlan& plan, const RayScene& scene, int im_id, int threads) const;
   // Only the frame's images (depth, instance, RGB and the spec's extras): no masks, no gt_info.
   FrameBuffers RenderImages(const ScenePlan& plan, const RayScene& scene, int im_id, int threads) const;
+  // Render mode "path": the frame's path-traced RGB (the spec's materials, lights, environment).
+  PathTraceResult PathTraceRgb(const ScenePlan& plan, const RayScene& scene, int im_id, int threads,
+                               const Image8* background_image = nullptr) const;
   // The whole job.
   GenerationSummary Run(const GeneratorOptions& options, ProgressReporter& progress = SilentProgress()) const;
   // scene_camera and scene_gt entries of a frame (no rendering needed).
@@ -93,6 +98,7 @@ class DatasetGenerator {
   std::vector<TriangleMesh> distractors_;  // parallel to spec_.distractors
   std::vector<Image8> backgrounds_;
   MeshLibrary library_;                    // models, distractors, support plane
+  std::shared_ptr<const PathRenderSetup> path_;  // render mode "path" only
 };
 
 }  // namespace gtforge

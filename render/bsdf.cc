@@ -1,0 +1,119 @@
+#include "render/bsdf.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+#include "render/sampling.h"
+
+namespace gtforge {
+
+namespace {
+
+Eigen::Vector3f Reflect(const Eigen::Vector3f& wo, const Eigen::Vector3f& h) { return 2 * wo.dot(h) * h - wo; }
+
+// Visible-normal sampling of GGX (Heitz 2018, "Sampling the GGX distribution of visible normals").
+Eigen::Vector3f SampleVisibleNormal(const Eigen::Vector3f& wo, float alpha, float u1, float u2) {
+  const Eigen::Vector3f vh = Eigen::Vector3f(alpha * wo.x(), alpha * wo.y(), wo.z()).normalized();
+  const float lensq = vh.x() * vh.x() + vh.y() * vh.y();
+  const Eigen::Vector3f t1 = lensq > 0 ? Eigen::Vector3f(-vh.y(), vh.x(), 0) / std::sqrt(lensq)
+                                       : Eigen::Vector3f(1, 0, 0);
+  const Eigen::Vector3f t2 = vh.cross(t1);
+  const float r = std::sqrt(u1), phi = 2 * kPi * u2;
+  const float p1 = r * std::cos(phi), s = 0.5f * (1 + vh.z());
+  const float p2 = (1 - s) * std::sqrt(std::max(0.0f, 1 - p1 * p1)) + s * r * std::sin(phi);
+  const Eigen::Vector3f nh = p1 * t1 + p2 * t2 + std::sqrt(std::max(0.0f, 1 - p1 * p1 - p2 * p2)) * vh;
+  return Eigen::Vector3f(alpha * nh.x(), alpha * nh.y(), std::max(1e-6f, nh.z())).normalized();
+}
+
+}  // namespace
+
+PbrBsdf::PbrBsdf(const PbrMaterial& m) {
+  base_ = m.base_color.cwiseMax(0.0f).cwiseMin(1.0f);
+  const float metallic = std::clamp(m.metallic, 0.0f, 1.0f);
+  const float roughness = std::clamp(m.roughness, 0.0f, 1.0f);
+  f0_dielectric_ = Eigen::Vector3f::Constant(0.08f * std::clamp(m.specular, 0.0f, 1.0f));
+  f0_ = (1 - metallic) * f0_dielectric_ + metallic * base_;
+  diffuse_weight_ = 1 - metallic;
+  delta_ = roughness < kMirrorRoughness;
+  alpha_ = std::max(roughness * roughness, 1e-4f);
+}
+
+// Schlick with Filament's f90 = clamp(50 * mean(F0)): F0 = 0 (specular 0) reflects nothing even
+// at grazing angles, so specular 0 + metallic 0 is exactly Lambert.
+Eigen::Vector3f PbrBsdf::Fresnel(const Eigen::Vector3f& f0, float cos_theta) const {
+  const float f90 = std::min(1.0f, 50.0f * f0.mean());
+  const float m = 1 - std::clamp(cos_theta, 0.0f, 1.0f), m5 = (m * m) * (m * m) * m;
+  return f0 + (Eigen::Vector3f::Constant(f90) - f0) * m5;
+}
+
+float PbrBsdf::D(const Eigen::Vector3f& h) const {
+  const float a2 = alpha_ * alpha_, c2 = h.z() * h.z();
+  const float d = c2 * (a2 - 1) + 1;
+  return a2 / (kPi * d * d);
+}
+
+float PbrBsdf::Lambda(const Eigen::Vector3f& w) const {
+  const float c2 = w.z() * w.z();
+  if (c2 >= 1) return 0;
+  const float tan2 = std::max(0.0f, 1 - c2) / std::max(c2, 1e-12f);
+  return 0.5f * (-1 + std::sqrt(1 + alpha_ * alpha_ * tan2));
+}
+
+float PbrBsdf::SpecularProbability(const Eigen::Vector3f& wo) const {
+  const float spec = Luminance(Fresnel(f0_, wo.z()));
+  const float diff = diffuse_weight_ * Luminance(base_) * (1 - Luminance(Fresnel(f0_dielectric_, wo.z())));
+  if (spec <= 0) return 0;
+  if (diff <= 0) return 1;
+  return std::clamp(spec / (spec + diff), 0.05f, 0.95f);
+}
+
+Eigen::Vector3f PbrBsdf::Eval(const Eigen::Vector3f& wo, const Eigen::Vector3f& wi) const {
+  if (wo.z() <= 0 || wi.z() <= 0) return Eigen::Vector3f::Zero();
+  Eigen::Vector3f h = wo + wi;
+  if (h.squaredNorm() == 0) return Eigen::Vector3f::Zero();
+  h.normalize();
+  const float vdoth = wo.dot(h);
+  Eigen::Vector3f f = diffuse_weight_ / kPi *
+                      (Eigen::Vector3f::Ones() - Fresnel(f0_dielectric_, vdoth)).cwiseProduct(base_);
+  if (!delta_) {
+    const float g2 = 1 / (1 + Lambda(wo) + Lambda(wi));
+    f += Fresnel(f0_, vdoth) * (D(h) * g2 / (4 * wo.z() * wi.z()));
+  }
+  return f;
+}
+
+float PbrBsdf::Pdf(const Eigen::Vector3f& wo, const Eigen::Vector3f& wi) const {
+  if (wo.z() <= 0 || wi.z() <= 0) return 0;
+  const float ps = SpecularProbability(wo);
+  float pdf = (1 - ps) * wi.z() / kPi;
+  if (!delta_ && ps > 0) {
+    const Eigen::Vector3f h = (wo + wi).normalized();
+    pdf += ps * D(h) / (4 * wo.z() * (1 + Lambda(wo)));  // D_wo(h) / (4 wo.h), G1 = 1 / (1 + Lambda)
+  }
+  return pdf;
+}
+
+bool PbrBsdf::Sample(const Eigen::Vector3f& wo, float u0, float u1, float u2, BsdfSample* s) const {
+  if (wo.z() <= 0) return false;
+  const float ps = SpecularProbability(wo);
+  if (u0 < ps) {
+    if (delta_) {
+      s->wi = Eigen::Vector3f(-wo.x(), -wo.y(), wo.z());
+      s->f = Fresnel(f0_, wo.z()) / wo.z();
+      s->pdf = ps;
+      s->delta = true;
+      return true;
+    }
+    s->wi = Reflect(wo, SampleVisibleNormal(wo, alpha_, u1, u2));
+  } else {
+    s->wi = SampleCosineHemisphere(u1, u2);
+  }
+  s->delta = false;
+  if (s->wi.z() <= 0) return false;
+  s->f = Eval(wo, s->wi);
+  s->pdf = Pdf(wo, s->wi);
+  return s->pdf > 0;
+}
+
+}  // namespace gtforge

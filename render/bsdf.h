@@ -1,0 +1,51 @@
+// The metallic-roughness BSDF of the path tracer (glTF 2.0's BRDF, appendix B, as Blender's
+// Principled and Filament implement it): GGX / Trowbridge-Reitz microfacet specular with
+// height-correlated Smith masking-shadowing and Fresnel-Schlick, plus a Lambert diffuse layer
+// weighted by (1 - F) so that the mix never reflects more than it receives. Reflection only.
+// Directions are unit vectors in the local shading frame (z = normal), pointing away from the
+// surface; wo is the direction towards the viewer.
+#pragma once
+
+#include <Eigen/Core>
+
+namespace gtforge {
+
+struct PbrMaterial {
+  Eigen::Vector3f base_color{0.7f, 0.7f, 0.7f};  // linear RGB albedo (metal: F0)
+  float roughness = 0.5f;  // perceptual; GGX alpha = roughness^2
+  float metallic = 0.0f;
+  float specular = 0.5f;   // dielectric F0 = 0.08 * specular (0.5 -> 0.04, glass-like IOR 1.5)
+};
+
+struct BsdfSample {
+  Eigen::Vector3f wi, f;  // f: BSDF value (for a delta lobe: its weight / cos)
+  float pdf = 0;          // solid-angle density (a delta lobe: the lobe's selection probability)
+  bool delta = false;     // a perfect mirror reflection: no MIS, no light sampling
+};
+
+class PbrBsdf {
+ public:
+  explicit PbrBsdf(const PbrMaterial& m);
+  Eigen::Vector3f Eval(const Eigen::Vector3f& wo, const Eigen::Vector3f& wi) const;
+  float Pdf(const Eigen::Vector3f& wo, const Eigen::Vector3f& wi) const;
+  // Picks the specular or diffuse lobe with u0, samples it with (u1, u2); false if no sample.
+  bool Sample(const Eigen::Vector3f& wo, float u0, float u1, float u2, BsdfSample* s) const;
+  // Only a delta lobe: light sampling cannot contribute.
+  bool IsDeltaOnly() const { return delta_ && diffuse_weight_ == 0; }
+
+  // Roughness below this (alpha < 1e-4) is a perfect mirror.
+  static constexpr float kMirrorRoughness = 1e-2f;
+
+ private:
+  float SpecularProbability(const Eigen::Vector3f& wo) const;
+  Eigen::Vector3f Fresnel(const Eigen::Vector3f& f0, float cos_theta) const;
+  float D(const Eigen::Vector3f& h) const;
+  float Lambda(const Eigen::Vector3f& w) const;
+
+  Eigen::Vector3f base_, f0_;  // f0_: metal/dielectric mix of the normal-incidence reflectance
+  Eigen::Vector3f f0_dielectric_;
+  float alpha_ = 0.25f, diffuse_weight_ = 1;  // (1 - metallic)
+  bool delta_ = false;
+};
+
+}  // namespace gtforge

@@ -1,0 +1,94 @@
+#include "tools/pipelines/path_setup.h"
+
+#include <cmath>
+
+#include "formats/image_io.h"
+#include "libdata/random.h"
+
+namespace gtforge {
+
+namespace {
+constexpr uint64_t kMaterialStream = 0x3A7E41A1;
+constexpr double kDegToRad = M_PI / 180.0;
+}  // namespace
+
+PathRenderSetup MakePathRenderSetup(const SceneSpec& spec) {
+  PathRenderSetup s;
+  for (const LightSpec& l : spec.lights) {
+    PathLight p;
+    p.type = l.type == LightType::kSpot ? PathLight::Type::kSpot
+             : l.type == LightType::kQuad ? PathLight::Type::kQuad
+                                          : PathLight::Type::kPoint;
+    p.position = l.position.cast<float>();
+    p.radiance = l.color * static_cast<float>(l.intensity);
+    p.direction = l.direction.normalized().cast<float>();
+    p.cos_cone = static_cast<float>(std::cos(l.cone_deg * kDegToRad));
+    p.cos_falloff_start = static_cast<float>(std::cos((l.cone_deg - l.falloff_deg) * kDegToRad));
+    p.size = l.size.cast<float>();
+    s.lights.push_back(p);
+  }
+  const EnvironmentSpec& e = spec.render.environment;
+  if (!e.map.empty()) {
+    s.environment = std::make_shared<Environment>(ReadRadianceMap(e.map), static_cast<float>(e.intensity),
+                                                  static_cast<float>(e.rotation_deg * kDegToRad));
+    s.environment_visible = true;
+  } else {
+    const Eigen::Vector3f c = e.color ? *e.color : Eigen::Vector3f::Constant(static_cast<float>(spec.ambient));
+    s.environment = std::make_shared<Environment>(c * static_cast<float>(e.intensity));
+  }
+  return s;
+}
+
+std::vector<const MaterialSpec*> MaterialSpecsByMesh(const SceneSpec& spec) {
+  std::vector<const MaterialSpec*> out;
+  for (const ModelSpec& m : spec.models) out.push_back(&m.material);
+  for (const DistractorSpec& d : spec.distractors) out.push_back(&d.material);
+  out.push_back(&spec.support.material);
+  return out;
+}
+
+std::vector<InstanceMaterial> ResolveMaterials(const std::vector<MeshInstance>& instances,
+                                               const std::vector<const TriangleMesh*>& meshes,
+                                               const std::vector<const MaterialSpec*>& mesh_materials,
+                                               uint64_t seed, int scene_id) {
+  std::vector<InstanceMaterial> out;
+  for (size_t i = 0; i < instances.size(); ++i) {
+    const TriangleMesh& mesh = *meshes.at(instances[i].mesh);
+    const MaterialSpec& spec = *mesh_materials.at(instances[i].mesh);
+    InstanceMaterial m;
+    m.base_color = spec.base_color;
+    m.roughness = static_cast<float>(spec.roughness.value_or(mesh.roughness));
+    m.metallic = static_cast<float>(spec.metallic.value_or(mesh.metallic));
+    m.specular = static_cast<float>(spec.specular.value_or(mesh.specular));
+    // The same five draws for every instance, used or not, so one range never shifts another.
+    Random rng = Random::For({seed, static_cast<uint64_t>(scene_id), static_cast<uint64_t>(i), kMaterialStream});
+    for (int k = 0; k < 3; ++k) m.color_scale[k] = static_cast<float>(1 + spec.color_jitter * rng.Uniform(-1, 1));
+    const double r = rng.Uniform(), mt = rng.Uniform();
+    if (spec.roughness_range) m.roughness = static_cast<float>(spec.roughness_range->x() + r * (spec.roughness_range->y() - spec.roughness_range->x()));
+    if (spec.metallic_range) m.metallic = static_cast<float>(spec.metallic_range->x() + mt * (spec.metallic_range->y() - spec.metallic_range->x()));
+    if (m.base_color) *m.base_color = m.base_color->cwiseProduct(m.color_scale).cwiseMin(1.0f), m.color_scale.setOnes();
+    out.push_back(m);
+  }
+  return out;
+}
+
+PathTraceOptions MakePathOptions(const SceneSpec& spec, const PathRenderSetup& setup, int scene_id,
+                                 int im_id, int threads) {
+  PathTraceOptions o;
+  o.threads = threads;
+  o.spp = spec.render.spp;
+  o.max_bounces = spec.render.max_bounces;
+  o.seed = spec.seed;
+  o.scene_id = static_cast<uint64_t>(scene_id);
+  o.frame_id = static_cast<uint64_t>(im_id);
+  o.exposure = static_cast<float>(spec.render.exposure);
+  o.clamp = static_cast<float>(spec.render.clamp);
+  o.lights = setup.lights;
+  o.environment = setup.environment.get();
+  o.environment_visible = setup.environment_visible;
+  o.background = spec.background.color;
+  o.aovs = spec.render.denoise;
+  return o;
+}
+
+}  // namespace gtforge

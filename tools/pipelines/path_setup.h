@@ -1,0 +1,37 @@
+// Render mode "path" for `gtforge render`: the scene spec's lights, environment and materials
+// turned into the path tracer's options (render/path_tracer.h). Materials are the mesh file's
+// factors, then the spec's overrides, then per-object draws from the spec's ranges, seeded by
+// (seed, scene, instance) so a scene looks the same in every frame and every run.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "libdata/scene_spec.h"
+#include "render/path_tracer.h"
+
+namespace gtforge {
+
+// What stays fixed over a whole run: the lights and the (loaded, importance-sampled) environment.
+struct PathRenderSetup {
+  std::vector<PathLight> lights;
+  std::shared_ptr<const Environment> environment;
+  bool environment_visible = false;  // a map is seen where camera rays miss (unless background images)
+};
+PathRenderSetup MakePathRenderSetup(const SceneSpec& spec);
+
+// The material spec of each MeshLibrary entry of `gtforge render`: models, distractors, then
+// the support plane.
+std::vector<const MaterialSpec*> MaterialSpecsByMesh(const SceneSpec& spec);
+
+// Materials of a scene's instances (`mesh_materials[i]` belongs to library mesh i).
+std::vector<InstanceMaterial> ResolveMaterials(const std::vector<MeshInstance>& instances,
+                                               const std::vector<const TriangleMesh*>& meshes,
+                                               const std::vector<const MaterialSpec*>& mesh_materials,
+                                               uint64_t seed, int scene_id);
+
+// The frame's path-tracing options (threads, spp, bounces, exposure, lights, environment).
+PathTraceOptions MakePathOptions(const SceneSpec& spec, const PathRenderSetup& setup, int scene_id,
+                                 int im_id, int threads);
+
+}  // namespace gtforge
