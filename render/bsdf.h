@@ -1,7 +1,8 @@
 // The metallic-roughness BSDF of the path tracer (glTF 2.0's BRDF, appendix B, as Blender's
 // Principled and Filament implement it): GGX / Trowbridge-Reitz microfacet specular with
 // height-correlated Smith masking-shadowing and Fresnel-Schlick, plus a Lambert diffuse layer
-// weighted by (1 - F) so that the mix never reflects more than it receives. Reflection only.
+// weighted by 1 - F(n.wo) so that the mix never reflects more than it receives (single
+// scattering: rough surfaces lose some energy, as in the glTF reference). Reflection only.
 // Directions are unit vectors in the local shading frame (z = normal), pointing away from the
 // surface; wo is the direction towards the viewer.
 #pragma once

@@ -174,12 +174,14 @@ TEST(PathRenderDataset, OnlyRgbDiffersFromModeFast) {
   fast_json["scenes"] = 1;
   json path_json = fast_json;
   path_json["render"] = {{"mode", "path"}, {"spp", 4}, {"max_bounces", 2}, {"denoise", true}};
+  std::ofstream(dir / "fast.json") << fast_json.dump();
+  std::ofstream(dir / "path.json") << path_json.dump();
   GeneratorOptions o;
   o.threads = 2;
   o.output = dir / "fast";
-  DatasetGenerator(Parse(fast_json)).Run(o);
+  DatasetGenerator(ParseSceneSpec(dir / "fast.json")).Run(o);
   o.output = dir / "path";
-  const GenerationSummary s = DatasetGenerator(Parse(path_json)).Run(o);
+  const GenerationSummary s = DatasetGenerator(ParseSceneSpec(dir / "path.json")).Run(o);
   EXPECT_GT(s.rgb_noise_max, 0);
   const auto fast = testing::Snapshot(dir / "fast"), path = testing::Snapshot(dir / "path");
   int rgb = 0, noisy = 0, same = 0;

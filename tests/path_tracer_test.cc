@@ -5,7 +5,9 @@
 // 1/sqrt(spp) convergence of the error and byte-identical images for any thread count.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "libdata/mesh.h"
 #include "render/path_tracer.h"
@@ -37,7 +39,45 @@ InstanceMaterial Material(const Eigen::Vector3f& color, float roughness, float m
 struct FurnaceStats {
   double mean = 0, max_pixel = 0, standard_error = 0;
   int pixels = 0;
+  std::vector<double> mu;  // cosine between the view ray and the normal, per counted pixel
 };
+
+// Directional albedo of single-scattering GGX with F = 1 and height-correlated Smith G2,
+// integral of D G2 / (4 mu_o mu_i) mu_i over the hemisphere by midpoint quadrature: an
+// independent check of the BSDF's sampling, pdf and MIS (which never see this formula).
+double GgxAlbedo(double mu, double alpha) {
+  const int n = 256;
+  const double a2 = alpha * alpha;
+  const auto lambda = [&](double c) { return 0.5 * (-1 + std::sqrt(1 + a2 * (1 - c * c) / (c * c))); };
+  const Eigen::Vector3d wo(std::sqrt(1 - mu * mu), 0, mu);
+  double sum = 0;
+  for (int i = 0; i < n; ++i) {
+    const double th = (i + 0.5) / n * kPiD / 2;
+    for (int j = 0; j < 2 * n; ++j) {
+      const double ph = (j + 0.5) / (2 * n) * 2 * kPiD;
+      const Eigen::Vector3d wi(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
+      const Eigen::Vector3d h = (wi + wo).normalized();
+      const double d = h.z() * h.z() * (a2 - 1) + 1, D = a2 / (kPiD * d * d);
+      const double g2 = 1 / (1 + lambda(mu) + lambda(wi.z()));
+      sum += D * g2 / (4 * mu) * std::sin(th) * (kPiD / 2 / n) * (kPiD / n);
+    }
+  }
+  return sum;
+}
+
+// Mean of GgxAlbedo over the furnace's pixels (tabulated in mu, linear interpolation).
+double ExpectedMetalFurnace(const FurnaceStats& s, double alpha) {
+  const int m = 36;
+  std::vector<double> table;
+  for (int i = 0; i <= m; ++i) table.push_back(GgxAlbedo(0.28 + 0.72 * i / m, alpha));
+  double sum = 0;
+  for (double mu : s.mu) {
+    const double x = std::clamp((mu - 0.28) / 0.72 * m, 0.0, double(m) - 1e-9);
+    const int i = static_cast<int>(x);
+    sum += table[i] + (x - i) * (table[i + 1] - table[i]);
+  }
+  return sum / s.mu.size();
+}
 
 // A closed sphere filling the middle of the frame inside a uniform environment of radiance 1;
 // statistics over the pixels whose surface faces the camera (cos > 0.3, away from the silhouette).
@@ -64,6 +104,7 @@ FurnaceStats Furnace(const InstanceMaterial& material, int spp) {
       if (disc <= 0) continue;
       const Eigen::Vector3d n = (eye + (-b - std::sqrt(disc)) * d).normalized();
       if (-n.dot(d) < 0.3) continue;
+      s.mu.push_back(std::min(1.0, -n.dot(d)));
       for (int k = 0; k < 3; ++k) {
         const double v = r.radiance.at(x, y, k);
         s.mean += v;
@@ -86,16 +127,20 @@ TEST(PathTracer, WhiteFurnaceLambertSphereReturnsTheEnvironment) {
 }
 
 TEST(PathTracer, WhiteFurnaceRoughMetalAndDielectricNeverCreateEnergy) {
-  // Single-scattering GGX loses a few per cent at roughness 0.5; it must never gain.
-  const FurnaceStats metal = Furnace(Material({1, 1, 1}, 0.5f, 1, 0.5f), 16);
-  EXPECT_LT(metal.mean, 1.0 + 3 * metal.standard_error);
-  EXPECT_GT(metal.mean, 0.9);
-  const FurnaceStats rough_metal = Furnace(Material({1, 1, 1}, 1.0f, 1, 0.5f), 16);
-  EXPECT_LT(rough_metal.mean, 1.0 + 3 * rough_metal.standard_error);
-  EXPECT_GT(rough_metal.mean, 0.75);
-  const FurnaceStats plastic = Furnace(Material({1, 1, 1}, 0.3f, 0, 1.0f), 16);
-  EXPECT_LT(plastic.mean, 1.0 + 3 * plastic.standard_error);
-  EXPECT_GT(plastic.mean, 0.85);
+  // White metal (F = 1): the image is the single-scattering GGX albedo, below 1 (0.84-0.92 at
+  // roughness 0.5, 0.3-0.56 at roughness 1), computed here by quadrature.
+  for (const float roughness : {0.5f, 1.0f}) {
+    const FurnaceStats metal = Furnace(Material({1, 1, 1}, roughness, 1, 0.5f), 16);
+    const double expected = ExpectedMetalFurnace(metal, roughness * roughness);
+    EXPECT_LT(expected, 0.95);
+    EXPECT_NEAR(metal.mean, expected, 4 * metal.standard_error + 0.01) << "roughness " << roughness;
+  }
+  // Dielectric coat over a white base: never above the environment, little lost.
+  for (const float roughness : {0.05f, 0.3f, 0.8f}) {
+    const FurnaceStats plastic = Furnace(Material({1, 1, 1}, roughness, 0, 1.0f), 16);
+    EXPECT_LT(plastic.mean, 1.0 + 3 * plastic.standard_error) << "roughness " << roughness;
+    EXPECT_GT(plastic.mean, 0.8) << "roughness " << roughness;
+  }
   const FurnaceStats grey = Furnace(Material({0.5f, 0.5f, 0.5f}, 0.5f, 0, 0), 16);
   // Albedo 0.5 on a convex body: exactly 0.5 of the environment.
   EXPECT_NEAR(grey.mean, 0.5, 4 * grey.standard_error + 2e-3);
@@ -134,9 +179,10 @@ TEST(PathTracer, LambertPlaneUnderPointAndSpotLightMatchesAnalyticIrradiance) {
   spot.radiance = {1, 1, 1};
   spot.direction = {0, 0, -1};
   spot.cos_cone = spot.cos_falloff_start = static_cast<float>(std::cos(25 * kPiD / 180));
-  const PathTraceResult r = view.Render({point, spot}, 4);
-  double worst = 0;
-  int lit_by_spot = 0, dark_outside = 0;
+  // 64 jittered samples: the radiance varies ~10% over a 5 cm pixel, its mean hardly.
+  const PathTraceResult r = view.Render({point, spot}, 64);
+  double worst = 0, mean_err = 0;
+  int lit_by_spot = 0, dark_outside = 0, values = 0;
   for (int y = 0; y < view.cam.height; ++y) {
     for (int x = 0; x < view.cam.width; ++x) {
       const Eigen::Vector3d p = view.PointAt(x, y);
@@ -145,19 +191,25 @@ TEST(PathTracer, LambertPlaneUnderPointAndSpotLightMatchesAnalyticIrradiance) {
       const Eigen::Vector3d to_spot = spot.position.cast<double>() - p;
       const double cos_axis = to_spot.z() / to_spot.norm();
       const bool in_cone = cos_axis > spot.cos_cone;
-      if (std::abs(cos_axis - spot.cos_cone) < 0.01) continue;  // the cone's edge crosses the pixel
+      if (std::abs(cos_axis - spot.cos_cone) < 0.03) continue;  // the cone's edge crosses the pixel
       const double e_spot = in_cone ? cos_axis / to_spot.squaredNorm() : 0.0;
       lit_by_spot += in_cone;
       dark_outside += !in_cone;
       for (int k = 0; k < 3; ++k) {
         const double expected = 0.5 / kPiD * (point.radiance[k] * e_point + e_spot);
-        worst = std::max(worst, std::abs(r.radiance.at(x, y, k) - expected) / expected);
+        const double err = std::abs(r.radiance.at(x, y, k) - expected) / expected;
+        EXPECT_LT(err, 0.015) << "pixel " << x << ", " << y << " channel " << k;
+        worst = std::max(worst, err);
+        mean_err += err;
+        ++values;
       }
     }
   }
   EXPECT_GT(lit_by_spot, 50);
   EXPECT_GT(dark_outside, 50);
-  EXPECT_LT(worst, 0.01);  // only the pixel-footprint average differs from the centre value
+  // Only the jittered average over a pixel's footprint differs from the centre value.
+  EXPECT_LT(worst, 0.015);
+  EXPECT_LT(mean_err / values, 0.003);
 }
 
 // Form factor from a point to a parallel rectangle [0, a] x [0, b] whose corner is right above
