@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "libdata/mesh.h"
+#include "render/denoise.h"
 #include "render/path_tracer.h"
 #include "render/renderer.h"
 
@@ -322,12 +323,22 @@ TEST(PathTracer, EnvironmentSamplingIntegratesTheMap) {
 }
 
 // A small lit scene with a glossy sphere on a diffuse plane, area + point light, environment.
-PathTraceResult SmallScene(int spp, uint64_t seed, int threads, uint64_t frame = 0) {
+const MeshLibrary& SmallLibrary() {
   static const MeshLibrary lib({MakeUvSphere(0.2f, 24, 48), MakePlane(3, 3)});
-  static const RayScene scene(lib, {{0, Rigid3(Eigen::Matrix3d::Identity(), {0, 0, 0.2})}, {1, Rigid3()}});
+  return lib;
+}
+const RayScene& SmallRayScene() {
+  static const RayScene scene(SmallLibrary(), {{0, Rigid3(Eigen::Matrix3d::Identity(), {0, 0, 0.2})}, {1, Rigid3()}});
+  return scene;
+}
+const Rigid3 kSmallPose = LookAt({0.2, -1.0, 0.6}, {0, 0, 0.15});
+
+PathTraceResult SmallScene(int spp, uint64_t seed, int threads, uint64_t frame = 0, bool aovs = false) {
+  const RayScene& scene = SmallRayScene();
   static const Environment env(Eigen::Vector3f(0.3f, 0.35f, 0.4f));
   const PinholeCamera cam = PinholeCamera::FromHorizontalFov(50 * kPiD / 180, 32, 24);
   PathTraceOptions o = Options(spp, threads);
+  o.aovs = aovs;
   o.seed = seed;
   o.frame_id = frame;
   o.environment = &env;
@@ -340,7 +351,7 @@ PathTraceResult SmallScene(int spp, uint64_t seed, int threads, uint64_t frame =
   point.position = {-0.5f, 0.2f, 0.8f};
   o.lights = {quad, point};
   o.materials = {Material({0.8f, 0.3f, 0.2f}, 0.3f, 0, 0.5f), Material({0.6f, 0.6f, 0.6f}, 0.7f, 0, 0.5f)};
-  return PathTraceFrame(scene, cam, LookAt({0.2, -1.0, 0.6}, {0, 0, 0.15}), o);
+  return PathTraceFrame(scene, cam, kSmallPose, o);
 }
 
 double Rmse(const ImageF& a, const ImageF& b) {
@@ -372,6 +383,18 @@ TEST(PathTracer, ErrorHalvesWhenSamplesQuadruple) {
   const double true_rmse = std::sqrt(s2 / pixels);
   EXPECT_GT(r16.noise, 0.6 * true_rmse);
   EXPECT_LT(r16.noise, 1.5 * true_rmse);
+}
+
+TEST(PathTracer, DenoiserLowersTheErrorAndKeepsTheNoisyImage) {
+  const PathTraceResult reference = SmallScene(2048, 99, 2);
+  const PathTraceResult noisy = SmallScene(8, 1, 2, 0, /*aovs=*/true);
+  RenderOptions gt;
+  gt.rgb = false;
+  const FrameBuffers fb = RenderFrame(SmallRayScene(), PinholeCamera::FromHorizontalFov(50 * kPiD / 180, 32, 24), kSmallPose, gt);
+  const ImageF denoised = DenoiseATrous(noisy.radiance, noisy.albedo, noisy.normal, fb.depth);
+  const double before = Rmse(noisy.radiance, reference.radiance), after = Rmse(denoised, reference.radiance);
+  EXPECT_LT(after, 0.85 * before) << before << " -> " << after;  // 0.0256 -> 0.0192 here: a modest filter
+  EXPECT_NE(denoised.data, noisy.radiance.data);
 }
 
 TEST(PathTracer, ImagesAreIdenticalForAnyThreadCount) {
