@@ -7,7 +7,8 @@ void AddBenchCommand(CLI::App& app, int& exit_code) {
       "bench", "Benchmarks that print gtforge's figures next to a reference measured in the same run.");
   bench->require_subcommand(1);
   for (auto add : {AddRenderBench, AddFruxelBench, AddEvalDetBench, AddKeypointsBench, AddBoxesBench,
-                   AddScannetBench, AddArucoBench, AddCodecsBench, AddEvalPoseBench, AddValidateBench})
+                   AddScannetBench, AddArucoBench, AddCodecsBench, AddEvalPoseBench, AddValidateBench,
+                   AddPathBench})
     add(*bench, exit_code);
 }
 

@@ -40,4 +40,8 @@ void AddEvalPoseBench(CLI::App& bench, int& exit_code);
 // frames in the same run.
 void AddValidateBench(CLI::App& bench, int& exit_code);
 
+// path: the path tracer (render mode "path") against raw Embree incoherent rays on the same
+// scene: Mpaths/s, Mrays/s and their ratio, seconds per frame at 16/64/256 spp.
+void AddPathBench(CLI::App& bench, int& exit_code);
+
 }  // namespace gtforge

@@ -25,6 +25,10 @@ std::vector<FrameFile> FrameImageFiles(const DatasetPaths& paths, const fs::path
     files.push_back({"rgb", rgb, [f, rgb] { return EncodeJpeg(f->buffers.rgb, kJpegQuality, rgb.string()); }});
   else
     files.push_back({"rgb", rgb, [f, rgb] { return EncodePng(f->buffers.rgb, kPngLevel, rgb.string()); }});
+  if (!f->buffers.rgb_noisy.empty()) {  // render.mode "path" with denoise: the raw path-traced image
+    const fs::path noisy = scene_dir / "rgb_noisy" / (paths.ImageStem(im) + ".png");
+    files.push_back({"rgb_noisy", noisy, [f, noisy] { return EncodePng(f->buffers.rgb_noisy, kPngLevel, noisy.string()); }});
+  }
   const fs::path depth = paths.DepthPath(scene_dir, im);
   files.push_back({"depth", depth, [f, depth, depth_scale] {
                      return EncodePng16(QuantizeDepth(f->buffers.depth, depth_scale), kPngLevel, depth.string());
