@@ -35,6 +35,7 @@ const char* NpyDescr(NpyDtype d) {
     case NpyDtype::kU4: return "<u4";
     case NpyDtype::kF4: return "<f4";
     case NpyDtype::kF8: return "<f8";
+    case NpyDtype::kI4: return "<i4";
   }
   return "";
 }
@@ -43,7 +44,7 @@ size_t NpyItemSize(NpyDtype d) {
   switch (d) {
     case NpyDtype::kU1: return 1;
     case NpyDtype::kU2: return 2;
-    case NpyDtype::kU4: case NpyDtype::kF4: return 4;
+    case NpyDtype::kU4: case NpyDtype::kF4: case NpyDtype::kI4: return 4;
     case NpyDtype::kF8: return 8;
   }
   return 0;
@@ -97,7 +98,7 @@ NpyArray DecodeNpy(const std::string& b, const std::string& what) {
   const std::string h = b.substr(start, len);
   NpyArray a;
   bool found = false;
-  for (NpyDtype d : {NpyDtype::kU1, NpyDtype::kU2, NpyDtype::kU4, NpyDtype::kF4, NpyDtype::kF8}) {
+  for (NpyDtype d : {NpyDtype::kU1, NpyDtype::kU2, NpyDtype::kU4, NpyDtype::kF4, NpyDtype::kF8, NpyDtype::kI4}) {
     if (h.find(std::string("'descr': '") + NpyDescr(d) + "'") != std::string::npos) a.dtype = d, found = true;
   }
   if (!found && h.find("'descr': '<u1'") != std::string::npos) a.dtype = NpyDtype::kU1, found = true;

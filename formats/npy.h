@@ -13,9 +13,9 @@
 
 namespace gtforge {
 
-enum class NpyDtype { kU1, kU2, kU4, kF4, kF8 };
+enum class NpyDtype { kU1, kU2, kU4, kF4, kF8, kI4 };
 
-// The descr string ('|u1', '<u2', '<u4', '<f4', '<f8') and the element size in bytes.
+// The descr string ('|u1', '<u2', '<u4', '<f4', '<f8', '<i4') and the element size in bytes.
 const char* NpyDescr(NpyDtype dtype);
 size_t NpyItemSize(NpyDtype dtype);
 

@@ -11,6 +11,7 @@ PACKAGES=(
   libopencv-dev libopencv-contrib-dev libopenexr-dev libcgal-dev
   libcli11-dev nlohmann-json3-dev libgtest-dev libyaml-cpp-dev
   zlib1g-dev libjpeg-dev libspng-dev assimp-testmodels python3-numpy
+  python3-dev pybind11-dev python3-torch
   clang libclang-rt-14-dev
 )
 missing=()

@@ -18,3 +18,11 @@ foreach(source ${GTFORGE_TEST_SOURCES})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endforeach()
 add_subdirectory(fuzz)
+
+# The Python module under a torch DataLoader with 2 workers (Debian's python3-torch, CPU).
+if(TARGET gtforge_python AND NOT GTFORGE_SANITIZE)
+  add_test(NAME python_dataloader
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_dataloader_test.py
+                   $<TARGET_FILE:gtforge> $<TARGET_FILE_DIR:gtforge_python> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python_dataloader PROPERTIES TIMEOUT 300)
+endif()

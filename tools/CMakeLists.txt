@@ -33,3 +33,31 @@ gtforge_warnings(gtforge_cli)
 add_executable(gtforge cli/main.cc)
 target_link_libraries(gtforge PRIVATE gtforge_cli)
 gtforge_warnings(gtforge)
+
+# Example of the C++ training API (README, "Training batches").
+add_executable(print_batches examples/print_batches.cc)
+target_link_libraries(print_batches PRIVATE gtforge_pipelines)
+gtforge_warnings(print_batches)
+
+# The Python module `gtforge` (tools/python, pybind11): build/python/gtforge*.so, `import gtforge`
+# with PYTHONPATH=build/python. Needs Debian's python3-dev and pybind11-dev; the libraries it
+# links are built position-independent.
+option(GTFORGE_PYTHON "Build the Python module (Debian: python3-dev pybind11-dev)" ON)
+if(GTFORGE_PYTHON)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)  # Debian's, which has python3-numpy / python3-torch
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.6 CONFIG QUIET)
+  if(NOT Python3_Development.Module_FOUND OR NOT pybind11_FOUND)
+    message(FATAL_ERROR "The Python module needs Python 3 headers and pybind11 (Debian: apt-get install "
+                        "python3-dev pybind11-dev, as scripts/install-deps.sh does); or configure with "
+                        "-DGTFORGE_PYTHON=OFF to build without it")
+  endif()
+  set_target_properties(gtforge_data gtforge_formats gtforge_pipelines PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  pybind11_add_module(gtforge_python python/gtforge_module.cc)
+  set_target_properties(gtforge_python PROPERTIES OUTPUT_NAME gtforge
+                        LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
+  target_link_libraries(gtforge_python PRIVATE gtforge_pipelines)
+  gtforge_warnings(gtforge_python)
+endif()

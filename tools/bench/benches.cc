@@ -7,7 +7,7 @@ void AddBenchCommand(CLI::App& app, int& exit_code) {
       "bench", "Benchmarks that print gtforge's figures next to a reference measured in the same run.");
   bench->require_subcommand(1);
   for (auto add : {AddRenderBench, AddFruxelBench, AddEvalDetBench, AddKeypointsBench, AddBoxesBench,
-                   AddScannetBench, AddArucoBench, AddCodecsBench})
+                   AddScannetBench, AddArucoBench, AddCodecsBench, AddSampleBench})
     add(*bench, exit_code);
 }
 

@@ -33,5 +33,8 @@ void AddArucoBench(CLI::App& bench, int& exit_code);
 // codecs: gtforge's own codecs against the Debian library made for each: the 16-bit PNG encoder
 // vs libspng and OpenCV (libpng), the PLY reader vs assimp, NPY vs one fwrite/fread.
 void AddCodecsBench(CLI::App& bench, int& exit_code);
+// sample: ImVoxelNet training samples/s against the read+decode floor of the same images and a
+// numpy implementation of the same encoder.
+void AddSampleBench(CLI::App& bench, int& exit_code);
 
 }  // namespace gtforge

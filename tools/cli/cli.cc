@@ -43,6 +43,7 @@ int RunCli(int argc, char** argv) {
   AddKeypointsCommand(app, exit_code);
   AddExportCommand(app, exit_code);
   AddBoxesCommand(app, exit_code);
+  AddSampleCommand(app, exit_code);
   AddArucoCommand(app, exit_code);
   AddBenchCommand(app, exit_code);
   try {

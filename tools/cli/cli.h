@@ -29,6 +29,7 @@ void AddKeypointsCommand(CLI::App& app, int& exit_code);
 void AddExportCommand(CLI::App& app, int& exit_code);
 void AddScannetCommand(CLI::App& app, int& exit_code);
 void AddBoxesCommand(CLI::App& app, int& exit_code);
+void AddSampleCommand(CLI::App& app, int& exit_code);
 // `scannet images` under the `scannet` command (AddScannetCommand calls it).
 void AddScannetImagesCommand(CLI::App& scannet, int& exit_code);
 void AddArucoCommand(CLI::App& app, int& exit_code);

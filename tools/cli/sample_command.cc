@@ -1,0 +1,94 @@
+// gtforge sample: options and summary of tools/pipelines/sample_export.h.
+#include <cstdio>
+#include <memory>
+
+#include "libdata/parallel.h"
+#include "tools/cli/cli.h"
+#include "tools/cli/progress_bar.h"
+#include "tools/pipelines/sample_export.h"
+
+namespace gtforge {
+
+void AddSampleCommand(CLI::App& app, int& exit_code) {
+  auto* cmd = app.add_subcommand(
+      "sample", "Write training samples of a dataset as npy + a JSON index (and PNG sheets with --show).");
+  cmd->footer(
+      "DATASET: a folder of ScanNet posed-image scenes, as `gtforge scannet images` writes them (index.json per\n"
+      "scene) or mmdet3d's posed_images (intrinsic.txt + {i:05d}.jpg/.txt; needs --boxes from `scannet export\n"
+      "--layout mmdet3d` for its {scene}_axis_align_matrix.npy).\n"
+      "--encoder imvoxelnet (ImVoxelNet / ImVoxelENet, DESIGN.md 4.7), per sample (one scene, --views drawn as\n"
+      "MultiViewPipeline does, from (seed, epoch, index)):\n"
+      "  images (n,480,640,3) u8 resized as ImVoxelNet (fit 640x480 keeping the ratio, zero pad), view_ids,\n"
+      "  img_shape, ori_shape, intrinsic (4,4), extrinsic (n,4,4) = inv(axis_align @ camera_to_world),\n"
+      "  projection (n,3,4) = intrinsic scaled to the stride-4 feature map @ extrinsic[:3], feature_size (H',W'),\n"
+      "  points (3,Nx,Ny,Nz) = get_points (origin - n/2*s + i*s), pixel (n,Nx,Ny,Nz) i4 = v*W'+u of the feature\n"
+      "  each voxel takes (round half to even, -1 invalid), valid_count (Nx,Ny,Nz) u2, rays (seed 000 4.3: --rays\n"
+      "  of the (view, feature pixel) rays meeting >= 2 voxels, a ray meeting the voxels whose grid point\n"
+      "  back-projects to its pixel): ray_view, ray_uv, ray_voxels_met, ray_voxel (first, last by depth), ray_ijk,\n"
+      "  ray_xyz; boxes (M,6) f4 aligned cx,cy,cz,dx,dy,dz and labels (M) i4 class 0..17 (with --boxes).\n"
+      "Output: OUT/{k:06d}/{array}.npy, OUT/index.json (arrays with dtype and shape per sample); --show adds\n"
+      "OUT/show/{k:06d}_rays.png (rays on the views: own rays yellow, other views' rays as segments from first\n"
+      "voxel, green, to last voxel, red) and {k:06d}_valid.png (valid-view counts per z slice, box footprints).\n"
+      "Samples: every scene in the epoch's shuffled order, or the dataset indices given with --index.\n"
+      "Not yet available: the fruxel and pose encoders.\n"
+      "Example:\n"
+      "  gtforge scannet images scans/scene0000_00 -o posed --frames 100\n"
+      "  gtforge scannet export scans/scene0000_00 -o boxes --layout mmdet3d\n"
+      "  gtforge sample posed --boxes boxes --encoder imvoxelnet -o samples --show\n"
+      "Exit codes: 0 ok, 1 bad input (nothing is written), 2 usage error.");
+  struct Args {
+    SampleExportOptions o;
+    std::string dataset, boxes, output, encoder = "imvoxelnet";
+    std::vector<int> voxels{40, 40, 16};
+    std::vector<float> voxel_size{0.16f}, origin{0.0f, 0.0f, 0.5f};
+    std::vector<size_t> index;
+    bool quiet = false;
+  };
+  auto args = std::make_shared<Args>();
+  args->o.dataset.threads = DefaultThreadCount();
+  cmd->add_option("dataset", args->dataset, "folder of posed-image scenes")->required();
+  cmd->add_option("-o,--output", args->output, "output folder")->required();
+  cmd->add_option("--encoder", args->encoder, "imvoxelnet")->check(CLI::IsMember({"imvoxelnet"}));
+  cmd->add_option("--boxes", args->boxes, "`gtforge scannet export` folder with the scenes' boxes");
+  cmd->add_option("--scenes", args->o.dataset.data.scenes, "only these scene folders (default: all)")->delimiter(',');
+  cmd->add_option("--views", args->o.dataset.views, "views per sample (default 20)")->check(CLI::PositiveNumber);
+  cmd->add_option("--voxels", args->voxels, "Nx,Ny,Nz (default 40,40,16)")->delimiter(',')->expected(3);
+  cmd->add_option("--voxel-size", args->voxel_size, "s or sx,sy,sz in metres (default 0.16)")->delimiter(',');
+  cmd->add_option("--origin", args->origin, "grid origin x,y,z (default 0,0,0.5)")->delimiter(',')->expected(3);
+  cmd->add_option("--rays", args->o.dataset.encoder.rays, "rays per sample (default 1000; 0 = none)");
+  cmd->add_option("--seed", args->o.dataset.seed, "seed of the epoch order, views and rays (default 0)");
+  cmd->add_option("--epoch", args->o.epoch, "epoch (default 0)");
+  cmd->add_option("--index", args->index, "dataset indices to write (default: all, in the epoch's order)")->delimiter(',');
+  cmd->add_flag("--show", args->o.show, "also write PNG sheets of the targets");
+  cmd->add_option("-j,--threads", args->o.dataset.threads, "image decoding threads (default: all cores)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--overwrite", args->o.overwrite, "replace an output folder gtforge wrote");
+  cmd->add_flag("-q,--quiet", args->quiet, "no progress");
+  cmd->callback([args, &exit_code] {
+    Args& a = *args;
+    if (a.voxel_size.size() != 1 && a.voxel_size.size() != 3) throw UsageError("--voxel-size: give 1 or 3 numbers");
+    SampleExportOptions o = a.o;
+    o.dataset.data.images = a.dataset;
+    o.dataset.data.boxes = a.boxes;
+    o.output = a.output;
+    o.indices = a.index;
+    VoxelGridSpec& g = o.dataset.encoder.grid;
+    for (int k = 0; k < 3; ++k) {
+      g.n[k] = a.voxels[k];
+      g.voxel_size[k] = a.voxel_size[a.voxel_size.size() == 1 ? 0 : k];
+      g.origin[k] = a.origin[k];
+    }
+    try {
+      g.Check();
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
+    ProgressBar progress("sample", a.quiet);
+    const SampleExportResult r = RunSampleExport(o, progress);
+    std::printf("wrote %s: %zu sample(s), %zu array(s)%s\n", a.output.c_str(), r.samples, r.arrays,
+                r.sheets ? (", " + std::to_string(r.sheets) + " PNG sheet(s) in show/").c_str() : "");
+    exit_code = 0;
+  });
+}
+
+}  // namespace gtforge
