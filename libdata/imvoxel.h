@@ -49,7 +49,8 @@ struct BackProjection {
   size_t voxels = 0;
   std::vector<int32_t> pixel;         // (views, voxels): v * W + u, or -1 where invalid
   std::vector<float> depth;           // (views, voxels): z (camera depth [m] for K' with row 2 = e3)
-  std::vector<uint16_t> valid_count;  // (voxels): number of views with a valid pixel (mask M)
+  std::vector<int32_t> valid_count;   // (voxels): number of views with a valid pixel (mask M);
+                                      // int32, which torch 1.13 can hold (it has no uint16)
 };
 
 // `points`: GridPoints (3 x voxels). x = P[0]·[p;1] is summed left to right in float32, as a

@@ -7,7 +7,7 @@
 //   feature_size (2)     i32  H', W'
 //   points       (3, Nx, Ny, Nz) f32  get_points
 //   pixel        (n, Nx, Ny, Nz) i32  v * W' + u of the feature each voxel takes, -1 invalid
-//   valid_count  (Nx, Ny, Nz) u16  views with a valid pixel (the mask M is valid_count > 0)
+//   valid_count  (Nx, Ny, Nz) i32  views with a valid pixel (the mask M is valid_count > 0)
 //   ray_view (R) i32, ray_uv (R, 2) i32 feature pixel (u, v), ray_voxels_met (R) i32,
 //   ray_voxel (R, 2) i32 first/last voxel index, ray_ijk (R, 2, 3) i32, ray_xyz (R, 2, 3) f32
 //   info: ray_candidates (rays meeting >= 2 voxels before the draw)

@@ -197,8 +197,8 @@ TEST_F(ImVoxelDatasetTest, SampleCommandWritesNpyIndexAndSheets) {
   o.encoder.rays = 100;
   const Batch b = ImVoxelDataset(o).Get(0, 2);
   EXPECT_EQ(testing::NpyValues<int32_t>(out / s["arrays"]["pixel"]["file"].get<std::string>()), b.Get<int32_t>("pixel"));
-  EXPECT_EQ(testing::NpyValues<uint16_t>(out / s["arrays"]["valid_count"]["file"].get<std::string>()),
-            b.Get<uint16_t>("valid_count"));
+  EXPECT_EQ(testing::NpyValues<int32_t>(out / s["arrays"]["valid_count"]["file"].get<std::string>()),
+            b.Get<int32_t>("valid_count"));
   EXPECT_EQ(s["arrays"]["pixel"]["shape"], json({3, 40, 40, 16}));
   EXPECT_EQ(s["arrays"]["pixel"]["dtype"], "<i4");
   for (const char* png : {"show/000000_rays.png", "show/000000_valid.png"}) {

@@ -233,7 +233,7 @@ TEST(ImVoxel, EncoderShapesAndCounts) {
   EXPECT_EQ(b.Find("ray_xyz")->shape, (std::vector<size_t>{100, 2, 3}));
   EXPECT_EQ(b.Get<int32_t>("feature_size"), (std::vector<int32_t>{119, 160}));
   const auto& pixel = b.Get<int32_t>("pixel");
-  const auto& count = b.Get<uint16_t>("valid_count");
+  const auto& count = b.Get<int32_t>("valid_count");
   for (size_t v = 0; v < count.size(); ++v) {
     int k = 0;
     for (int view = 0; view < 5; ++view) k += pixel[view * count.size() + v] >= 0;

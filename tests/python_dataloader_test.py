@@ -54,7 +54,7 @@ with tempfile.TemporaryDirectory() as tmp:
     assert direct['scene'] == 'scene0001_00'
     expect = {'images': (np.uint8, (3, 480, 640, 3)), 'projection': (np.float32, (3, 3, 4)),
               'points': (np.float32, (3, 20, 20, 8)), 'pixel': (np.int32, (3, 20, 20, 8)),
-              'valid_count': (np.uint16, (20, 20, 8)), 'ray_voxel': (np.int32, (64, 2)),
+              'valid_count': (np.int32, (20, 20, 8)), 'ray_voxel': (np.int32, (64, 2)),
               'ray_xyz': (np.float32, (64, 2, 3)), 'labels': (np.int32, (direct['labels'].shape[0],))}
     for name, (dtype, shape) in expect.items():
         a = direct[name]

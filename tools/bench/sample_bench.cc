@@ -142,7 +142,7 @@ void AddSampleBench(CLI::App& bench, int& exit_code) {
       "views are drawn and encoded into a 40x40x16 grid at 0.16 m with 1000 rays. Prints samples/s of: the\n"
       "read+decode floor of the same images (and decode+resize to 640x480), the encoder alone, and whole samples\n"
       "(decode + resize + encode), on 1 thread and on --threads over samples; and the numpy implementation of the\n"
-      "same encoder (median seconds per sample) as a ratio. The machine's other load shows in every figure alike.");
+      "same encoder (median seconds per sample) as a ratio. Rows are timed in turn within each repeat (medians).");
   struct Args {
     int views = 20, frames = 40, samples = 8, threads = DefaultThreadCount(), repeats = 5;
   };
@@ -175,10 +175,6 @@ void AddSampleBench(CLI::App& bench, int& exit_code) {
       Random rng = SampleRandom(o.seed, 0, static_cast<uint64_t>(s), kViewStream);
       return DrawViews(scene.images.size(), o.views, rng);
     };
-    auto per_sample = [&](int threads, const std::function<void(int)>& fn) {
-      const double sec = MedianSeconds(a.repeats, [&] { ParallelFor(n, threads, fn); });
-      return n / sec;
-    };
     auto decode = [&](int s) {
       for (uint32_t id : views_of(s)) ReadPng8(scene.images[id]);
     };
@@ -205,10 +201,18 @@ void AddSampleBench(CLI::App& bench, int& exit_code) {
     const std::vector<Row> rows = {{"read+decode floor", decode}, {"decode+resize", decode_resize},
                                    {"encoder alone", encode}, {"whole sample", whole}};
     std::printf("  %-20s %14s %14s\n", "samples/s", "1 thread", (std::to_string(a.threads) + " threads").c_str());
+    // Rows timed in turn within each repeat (after one warm-up pass), so load drift hits all alike.
+    std::vector<std::vector<double>> t1(rows.size()), tn(rows.size());
+    for (int rep = -1; rep < a.repeats; ++rep)
+      for (size_t r = 0; r < rows.size(); ++r) {
+        const double s1 = SecondsOf([&] { ParallelFor(n, 1, rows[r].fn); });
+        const double sn = SecondsOf([&] { ParallelFor(n, a.threads, rows[r].fn); });
+        if (rep >= 0) t1[r].push_back(s1), tn[r].push_back(sn);
+      }
     std::vector<double> one(rows.size()), many(rows.size());
     for (size_t r = 0; r < rows.size(); ++r) {
-      one[r] = per_sample(1, rows[r].fn);
-      many[r] = per_sample(a.threads, rows[r].fn);
+      one[r] = n / Median(t1[r]);
+      many[r] = n / Median(tn[r]);
       std::printf("  %-20s %14.2f %14.2f\n", rows[r].what, one[r], many[r]);
     }
     std::printf("  encoder / decode floor (time): %.3f (1 thread), %.3f (%d threads): %s\n", one[0] / one[2],

@@ -22,7 +22,7 @@ void AddSampleCommand(CLI::App& app, int& exit_code) {
       "  img_shape, ori_shape, intrinsic (4,4), extrinsic (n,4,4) = inv(axis_align @ camera_to_world),\n"
       "  projection (n,3,4) = intrinsic scaled to the stride-4 feature map @ extrinsic[:3], feature_size (H',W'),\n"
       "  points (3,Nx,Ny,Nz) = get_points (origin - n/2*s + i*s), pixel (n,Nx,Ny,Nz) i4 = v*W'+u of the feature\n"
-      "  each voxel takes (round half to even, -1 invalid), valid_count (Nx,Ny,Nz) u2, rays (seed 000 4.3: --rays\n"
+      "  each voxel takes (round half to even, -1 invalid), valid_count (Nx,Ny,Nz) i4, rays (seed 000 4.3: --rays\n"
       "  of the (view, feature pixel) rays meeting >= 2 voxels, a ray meeting the voxels whose grid point\n"
       "  back-projects to its pixel): ray_view, ray_uv, ray_voxels_met, ray_voxel (first, last by depth), ray_ijk,\n"
       "  ray_xyz; boxes (M,6) f4 aligned cx,cy,cz,dx,dy,dz and labels (M) i4 class 0..17 (with --boxes).\n"

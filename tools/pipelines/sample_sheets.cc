@@ -74,7 +74,7 @@ Image8 RaySheet(const Batch& b, int stride) {
 }
 
 Image8 ValidSheet(const Batch& b, const VoxelGridSpec& g) {
-  const auto& count = b.Get<uint16_t>("valid_count");
+  const auto& count = b.Get<int32_t>("valid_count");
   const auto& boxes = b.Get<float>("boxes");
   const int views = static_cast<int>(b.Get<float>("projection").size() / 12);
   const int nx = g.n[0], ny = g.n[1], nz = g.n[2];

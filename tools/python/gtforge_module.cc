@@ -149,5 +149,5 @@ PYBIND11_MODULE(gtforge, m) {
     const size_t views = proj.size(), voxels = bp.voxels;
     return py::make_tuple(ToNumpy(std::move(bp.pixel), {views, voxels}), ToNumpy(std::move(bp.valid_count), {voxels}));
   }, py::arg("points"), py::arg("projections"), py::arg("width"), py::arg("height"),
-     "The back-projection index: (pixel (V, N) int32 = v * W + u or -1, valid_count (N) uint16).");
+     "The back-projection index: (pixel (V, N) int32 = v * W + u or -1, valid_count (N) int32).");
 }
