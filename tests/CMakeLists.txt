@@ -23,3 +23,11 @@ add_subdirectory(fuzz)
 add_test(NAME slurm_cluster COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_cluster_test.sh
   $<TARGET_FILE:gtforge> ${PROJECT_SOURCE_DIR})
 set_tests_properties(slurm_cluster PROPERTIES TIMEOUT 420)
+
+# The Python module under a torch DataLoader with 2 workers (Debian's python3-torch, CPU).
+if(TARGET gtforge_python AND NOT GTFORGE_SANITIZE)
+  add_test(NAME python_dataloader
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_dataloader_test.py
+                   $<TARGET_FILE:gtforge> $<TARGET_FILE_DIR:gtforge_python> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python_dataloader PROPERTIES TIMEOUT 300)
+endif()

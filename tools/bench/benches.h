@@ -43,5 +43,8 @@ void AddValidateBench(CLI::App& bench, int& exit_code);
 // path: the path tracer (render mode "path") against raw Embree incoherent rays on the same
 // scene: Mpaths/s, Mrays/s and their ratio, seconds per frame at 16/64/256 spp.
 void AddPathBench(CLI::App& bench, int& exit_code);
+// sample: ImVoxelNet training samples/s against the read+decode floor of the same images and a
+// numpy implementation of the same encoder.
+void AddSampleBench(CLI::App& bench, int& exit_code);
 
 }  // namespace gtforge

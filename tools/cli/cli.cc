@@ -43,6 +43,7 @@ int RunCli(int argc, char** argv) {
   AddKeypointsCommand(app, exit_code);
   AddExportCommand(app, exit_code);
   AddBoxesCommand(app, exit_code);
+  AddSampleCommand(app, exit_code);
   AddArucoCommand(app, exit_code);
   AddMergeCommand(app, exit_code);
   AddSlurmCommand(app, exit_code);
