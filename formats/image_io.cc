@@ -242,10 +242,6 @@ void WriteJpeg(const fs::path& path, const Image8& image, int quality) {
   WriteFileAtomic(path, EncodeJpeg(image, quality, path.string()));
 }
 
-std::string EncodePng(const Image8& image, int compression, const std::string& what) {
-  return EncodeBytes(what, ".png", ToBgr(what, image, true), {cv::IMWRITE_PNG_COMPRESSION, compression});
-}
-
 std::string EncodeJpeg(const Image8& image, int quality, const std::string& what) {
   return EncodeBytes(what, ".jpg", ToBgr(what, image, false), {cv::IMWRITE_JPEG_QUALITY, quality});
 }

@@ -33,9 +33,6 @@ void WriteJpeg(const std::filesystem::path& path, const Image8& image, int quali
 // The bytes of that JPEG file, in memory (e.g. for a ScanNet .sens frame); `what` names it in errors.
 std::string EncodeJpeg(const Image8& image, int quality, const std::string& what);
 
-// The bytes of an 8-bit PNG (1, 3 or 4 channels), in memory (e.g. a report's inline picture).
-std::string EncodePng(const Image8& image, int compression, const std::string& what);
-
 // Any 8-bit PNG or JPEG as stored: 1, 3 (RGB) or 4 (RGBA) channels; a 16-bit file is an error.
 Image8 ReadPng8(const std::filesystem::path& path);
 // A 16-bit single-channel PNG; other bit depths or channel counts are an error.
