@@ -288,8 +288,8 @@ TEST(PlaceObjects, TooCrowdedNamesTheObject) {
 TEST(PlaceScene, DrawsModelsAndDistractorsAroundExplicitObjects) {
   const Scene s;
   SceneSpec spec;
-  spec.models = {{1, "box", 1, ""}, {2, "sphere", 1, ""}, {5, "torus", 1, ""}};
-  spec.distractors = {{"prism", 1}};
+  spec.models = {{1, "box", 1, "", {}}, {2, "sphere", 1, "", {}}, {5, "torus", 1, "", {}}};
+  spec.distractors = {{"prism", 1, {}}};
   spec.objects = {{2, Rigid3(Eigen::Matrix3d::Identity(), {0, 0, 0.03})}};
   spec.placement.count = 6;
   spec.placement.obj_ids = {1, 5};
