@@ -61,7 +61,7 @@ TEST(PathRenderSpec, ErrorsNameTheKey) {
   };
   EXPECT_TRUE(has(error([](json& j) { j["render"] = {{"spp", 16}}; }), "render.spp: needs \"mode\": \"path\""));
   EXPECT_TRUE(has(error([](json& j) { j["render"]["mode"] = "pbr"; }), "render.mode: unknown render mode \"pbr\""));
-  EXPECT_TRUE(has(error([](json& j) { j["render"]["spp"] = 0; }), "render.spp: must be in [1, 65536], got 0"));
+  EXPECT_TRUE(has(error([](json& j) { j["render"]["spp"] = 0; }), "render.spp: expected an integer in [1, 65536], got 0"));
   EXPECT_TRUE(has(error([](json& j) { j["render"]["supersample"] = 2; }), "render.supersample: is for mode fast"));
   EXPECT_TRUE(has(error([](json& j) { j["render"]["environment"] = {{"map", "README.md"}}; }),
                   "render.environment.map: expected an equirect .exr or .hdr file"));
