@@ -113,6 +113,7 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
     exit_code = RunEvalDetCommand(*a);
   });
   AddEvalPoseCommand(*eval, exit_code);
+  AddEvalVoxelCommand(*eval, exit_code);
 
 }
 

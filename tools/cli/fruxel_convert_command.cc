@@ -9,34 +9,6 @@ namespace gtforge {
 
 namespace {
 
-// The options that describe a fruxel file's grid (tools/pipelines/fruxel_files.h).
-struct GridArgs {
-  double z_near = 0.3, z_far = 1.5, fov_deg = 0;
-  int downsample = 1;
-  std::vector<double> K;  // fx, fy, cx, cy of the image
-  CLI::Option *near_opt = nullptr, *far_opt = nullptr, *ds_opt = nullptr;
-
-  // The values given on the command line (the rest comes from the scene folder or defaults).
-  FruxelGridSource Source() const {
-    FruxelGridSource g;
-    if (near_opt->count()) g.z_near = z_near;
-    if (far_opt->count()) g.z_far = z_far;
-    if (ds_opt->count()) g.downsample = downsample;
-    g.K = K;
-    g.fov_deg = fov_deg;
-    return g;
-  }
-};
-
-void AddGridOptions(CLI::App* cmd, GridArgs& g) {
-  g.near_opt = cmd->add_option("--near", g.z_near, "z_near of the volume [m] (default: the scene's scene_fruxel.json, else 0.3)");
-  g.far_opt = cmd->add_option("--far", g.z_far, "z_far of the volume [m] (default: the scene's scene_fruxel.json, else 1.5)");
-  cmd->add_option("--K", g.K, "image intrinsics fx,fy,cx,cy [px] (default: the scene's scene_camera.json for im_id = the file name)")
-      ->delimiter(',')->expected(4);
-  cmd->add_option("--fov", g.fov_deg, "instead of --K: the paper's symmetric field of view across the width [deg]");
-  g.ds_opt = cmd->add_option("--downsample", g.downsample, "image pixels per fruxel column side (default: scene_fruxel.json, else 1)");
-}
-
 void AddVoxelOptions(CLI::App* cmd, VoxelGridSource& v) {
   cmd->add_option("--voxel-size", v.size, "voxel edge [m] (default: the fruxel column size at mid depth, "
                                           "(z_near + z_far) / 2 * downsample / fx)");

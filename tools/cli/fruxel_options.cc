@@ -52,4 +52,24 @@ FruxelDatasetOptions ToFruxelDatasetOptions(const FruxelCliArgs& a, const std::s
   return o;
 }
 
+FruxelGridSource GridArgs::Source() const {
+  FruxelGridSource g;
+  if (near_opt->count()) g.z_near = z_near;
+  if (far_opt->count()) g.z_far = z_far;
+  if (ds_opt->count()) g.downsample = downsample;
+  g.K = K;
+  g.fov_deg = fov_deg;
+  return g;
+}
+
+void AddGridOptions(CLI::App* cmd, GridArgs& g) {
+  g.near_opt = cmd->add_option("--near", g.z_near, "z_near of the volume [m] (default: the scene's scene_fruxel.json, else 0.3)");
+  g.far_opt = cmd->add_option("--far", g.z_far, "z_far of the volume [m] (default: the scene's scene_fruxel.json, else 1.5)");
+  cmd->add_option("--K", g.K, "image intrinsics fx,fy,cx,cy [px] (default: the scene's scene_camera.json for im_id = the file name)")
+      ->delimiter(',')->expected(4);
+  cmd->add_option("--fov", g.fov_deg, "instead of --K: the paper's symmetric field of view across the width [deg]");
+  g.ds_opt = cmd->add_option("--downsample", g.downsample, "image pixels per fruxel column side (default: scene_fruxel.json, else 1)");
+}
+
+
 }  // namespace gtforge

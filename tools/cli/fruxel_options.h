@@ -5,8 +5,10 @@
 #include <CLI/CLI.hpp>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "tools/pipelines/fruxel_dataset.h"
+#include "tools/pipelines/fruxel_files.h"
 
 namespace gtforge {
 
@@ -24,6 +26,19 @@ void AddFruxelCliOptions(CLI::App* cmd, const std::shared_ptr<FruxelCliArgs>& ar
 // The dataset-pass options (dataset, threads and overwrite filled by the caller), checked
 // with CheckFruxelDatasetOptions; throws UsageError naming the option.
 FruxelDatasetOptions ToFruxelDatasetOptions(const FruxelCliArgs& args, const std::string& prefix);
+
+// The options that describe a fruxel file's grid (tools/pipelines/fruxel_files.h), shared by
+// `fruxel convert`, `fruxel show` and `eval voxel`: --near, --far, --K, --fov, --downsample.
+struct GridArgs {
+  double z_near = 0.3, z_far = 1.5, fov_deg = 0;
+  int downsample = 1;
+  std::vector<double> K;  // fx, fy, cx, cy of the image
+  CLI::Option *near_opt = nullptr, *far_opt = nullptr, *ds_opt = nullptr;
+
+  // The values given on the command line (the rest comes from the scene folder or defaults).
+  FruxelGridSource Source() const;
+};
+void AddGridOptions(CLI::App* cmd, GridArgs& g);
 
 // `gtforge fruxel convert` and `gtforge fruxel show` (fruxel_convert_command.cc), added under
 // the `fruxel` command.

@@ -6,11 +6,12 @@
 #include "formats/atomic_file.h"
 #include "formats/output_folder.h"
 #include "tools/pipelines/eval_pose_report.h"
+#include "tools/pipelines/usage_error.h"
 
 namespace gtforge {
 
 EvalPoseReport RunEvalPose(const EvalPoseOptions& o, ProgressReporter& progress) {
-  if (!(o.vsd_delta_mm > 0)) throw std::invalid_argument("--vsd-delta: expected a tolerance > 0 mm");
+  if (!(o.vsd_delta_mm > 0)) throw UsageError("--vsd-delta: expected a tolerance > 0 mm");
   StagedParts staged(o.output, {"scores.json", "errors.csv", "plots"}, o.overwrite);  // checked before any work
   EvalPoseReport r;
   r.inputs = ReadPoseEvalInputs(o.dataset, o.split, o.pred, o.targets);

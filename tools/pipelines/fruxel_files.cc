@@ -161,6 +161,10 @@ VoxelGrid ResolveVoxelGrid(const VoxelGridSource& a, const FruxelGrid& fruxels) 
 
 }  // namespace
 
+FruxelGrid ResolveFruxelGrid(const FruxelGridSource& source, const std::string& file, int W, int H, int D) {
+  return ResolveGrid(source, file, W, H, D, /*need_camera=*/true);
+}
+
 FruxelConvertSummary RunFruxelConvert(const FruxelConvertOptions& options) {
   const FruxelConvertOptions* a = &options;
   const bool png = HasExtension(a->output, ".png");

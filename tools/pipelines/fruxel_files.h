@@ -29,6 +29,11 @@ struct VoxelGridSource {
   std::vector<double> origin;  // camera-frame corner of voxel (0, 0, 0) [m]
 };
 
+// The grid of a W x H x D fruxel volume in `file`: the values given in `source`, else those of the
+// gtforge scene folder the file sits in, else the defaults. The camera must be known (scene folder,
+// K or fov): UsageError naming --K / --fov otherwise.
+FruxelGrid ResolveFruxelGrid(const FruxelGridSource& source, const std::string& file, int W, int H, int D);
+
 enum class FruxelTarget { kDepth, kSilhouette, kVoxel };
 
 struct FruxelConvertOptions {
