@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "formats/output_folder.h"
+#include "tools/pipelines/usage_error.h"
 
 namespace gtforge {
 
@@ -24,7 +25,7 @@ Shard ParseShard(const std::string& text) {
   const long long i = slash == std::string::npos ? -1 : WholeNumber(text.substr(0, slash));
   const long long n = slash == std::string::npos ? -1 : WholeNumber(text.substr(slash + 1));
   if (i < 0 || n < 1 || i >= n)
-    throw std::invalid_argument("--shard: expected I/N with 0 <= I < N (task I of N, counted from 0), got \"" + text +
+    throw UsageError("--shard: expected I/N with 0 <= I < N (task I of N, counted from 0), got \"" + text +
                                 "\"");
   return {static_cast<int>(i), static_cast<int>(n)};
 }

@@ -11,6 +11,7 @@
 #include "formats/atomic_file.h"
 #include "formats/output_folder.h"
 #include "tools/pipelines/shards.h"
+#include "tools/pipelines/usage_error.h"
 
 extern char** environ;
 
@@ -38,7 +39,7 @@ std::string CommonDirectives(const SlurmRenderOptions& o) {
   add("account", o.account);
   for (const std::string& extra : o.extra_sbatch) {
     if (extra.empty() || extra[0] != '-')
-      throw std::invalid_argument("--extra-sbatch: expected an sbatch option such as --qos=long, got \"" + extra + "\"");
+      throw UsageError("--extra-sbatch: expected an sbatch option such as --qos=long, got \"" + extra + "\"");
     s += "#SBATCH " + Checked("--extra-sbatch", extra) + "\n";
   }
   return s;
@@ -61,7 +62,7 @@ std::string ShellQuoted(const std::string& value) {
 }
 
 std::string RenderArrayScript(const SlurmRenderOptions& o) {
-  if (o.tasks < 1) throw std::invalid_argument("--tasks: expected at least 1");
+  if (o.tasks < 1) throw UsageError("--tasks: expected at least 1");
   const std::string n = std::to_string(o.tasks);
   std::string array = "0-" + std::to_string(o.tasks - 1);
   if (o.max_running > 0) array += "%" + std::to_string(o.max_running);

@@ -7,6 +7,7 @@
 #include "formats/output_folder.h"
 #include "tools/pipelines/validate_bop.h"
 #include "tools/pipelines/validate_html.h"
+#include "tools/pipelines/usage_error.h"
 
 namespace gtforge {
 
@@ -65,19 +66,19 @@ DetectedKind DetectDatasetKind(const fs::path& dataset) {
 
 void CheckValidateOptions(const ValidateOptions& o) {
   if (std::find(ValidateKinds().begin(), ValidateKinds().end(), o.kind) == ValidateKinds().end())
-    throw std::invalid_argument("--kind: unknown kind \"" + o.kind + "\"");
-  if (!(o.depth_tolerance_mm > 0)) throw std::invalid_argument("--depth-tolerance: expected a number > 0 (mm)");
-  if (!(o.depth_bias_mm > 0)) throw std::invalid_argument("--depth-bias: expected a number > 0 (mm)");
-  if (!(o.min_depth_share >= 0 && o.min_depth_share <= 1)) throw std::invalid_argument("--min-depth-share: expected 0..1");
-  if (!(o.min_mask_iou >= 0 && o.min_mask_iou <= 1)) throw std::invalid_argument("--min-iou: expected 0..1");
-  if (o.every < 1) throw std::invalid_argument("--every: expected a number >= 1");
-  if (o.max_frames < -1 || o.max_frames == 0) throw std::invalid_argument("--max-frames: expected a number >= 1");
+    throw UsageError("--kind: unknown kind \"" + o.kind + "\"");
+  if (!(o.depth_tolerance_mm > 0)) throw UsageError("--depth-tolerance: expected a number > 0 (mm)");
+  if (!(o.depth_bias_mm > 0)) throw UsageError("--depth-bias: expected a number > 0 (mm)");
+  if (!(o.min_depth_share >= 0 && o.min_depth_share <= 1)) throw UsageError("--min-depth-share: expected 0..1");
+  if (!(o.min_mask_iou >= 0 && o.min_mask_iou <= 1)) throw UsageError("--min-iou: expected 0..1");
+  if (o.every < 1) throw UsageError("--every: expected a number >= 1");
+  if (o.max_frames < -1 || o.max_frames == 0) throw UsageError("--max-frames: expected a number >= 1");
   if (o.exact_mode != "auto" && o.exact_mode != "on" && o.exact_mode != "off")
-    throw std::invalid_argument("--exact: expected auto, on or off");
+    throw UsageError("--exact: expected auto, on or off");
   if (!(o.exact_min_iou >= 0 && o.exact_min_iou <= 1)) throw std::invalid_argument("exact_min_iou: expected 0..1");
   if (!(o.exact_depth_residual_mm > 0)) throw std::invalid_argument("exact_depth_residual_mm: expected > 0");
   if (o.fix && (o.every != 1 || o.max_frames >= 0))
-    throw std::invalid_argument("--fix needs the full pass (it rewrites whole files): drop --every / --max-frames");
+    throw UsageError("--fix needs the full pass (it rewrites whole files): drop --every / --max-frames");
 }
 
 ValidationReport RunValidate(const ValidateOptions& o, ProgressReporter& progress) {
