@@ -29,7 +29,7 @@ void PrintTable(const EvalVoxelReport& r, double threshold) {
                 r.label_volumes.at(label), iou);
   if (r.label_mean_iou.size() > 1) std::printf("%-10s %8s %8.4f\n", "mean", "", r.mean_iou);
   if (r.surface_volumes)
-    std::printf("surface distance (symmetric mean, %d volume(s)): %.4f m\n", r.surface_volumes, r.mean_surface);
+    std::printf("surface distance (symmetric mean, %d volume(s)): %.3f mm\n", r.surface_volumes, 1e3 * r.mean_surface);
 }
 
 }  // namespace
