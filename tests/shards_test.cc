@@ -13,6 +13,7 @@
 #include "tests/test_util.h"
 #include "tools/pipelines/shards.h"
 #include "tools/pipelines/slurm_jobs.h"
+#include "tools/pipelines/usage_error.h"
 
 namespace gtforge {
 namespace {
@@ -53,7 +54,7 @@ TEST(Shards, ParsesShardsAndFolderNames) {
   EXPECT_EQ(s.count, 4);
   EXPECT_EQ(ShardText(s), "3/4");
   for (const char* bad : {"4/4", "-1/2", "1/0", "a/2", "1/2x", "", "1", "/3", "1/", " 1/2"})
-    EXPECT_THROW(ParseShard(bad), std::invalid_argument) << bad;
+    EXPECT_THROW(ParseShard(bad), UsageError) << bad;
   EXPECT_EQ(ShardFolderName({3, 12}), "shard-0003-of-0012");
   Shard back;
   ASSERT_TRUE(ParseShardFolderName("shard-0003-of-0012", back));
