@@ -31,7 +31,8 @@ std::string OneLine(const std::string& what) {
 }  // namespace
 
 int RunCli(int argc, char** argv) {
-  CLI::App app{"gtforge: forges ground truth for 3D vision (BOP datasets, fruxels, ScanNet, ArUco).\n"
+  CLI::App app{"gtforge: forges ground truth for 3D vision (BOP datasets, fruxels, ScanNet, ArUco), validates it, evaluates\n"
+               "predictions against it and turns it into training samples.\n"
                "Run `gtforge <command> --help` for a command's options."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "gtforge 0.1.0");
