@@ -12,6 +12,7 @@
 #include "libdata/volume_eval.h"
 #include "tests/test_util.h"
 #include "tools/pipelines/eval_voxel.h"
+#include "tools/pipelines/usage_error.h"
 
 namespace gtforge {
 namespace {
@@ -161,6 +162,11 @@ TEST(EvalVoxel, LabelVolumesAreComparedLabelByLabelInFolders) {
   WriteNpy(dir / "pred/s0/1.npy", NpyDtype::kU2, {2, 3, 2}, pred.data(), pred.size() * 2);
   const std::string msg = ErrorOf([&] { RunEvalVoxel(o); });
   EXPECT_NE(msg.find("shape (2, 3, 2) differs from the ground truth's (2, 2, 3)"), std::string::npos) << msg;
+  // The surface distance of volumes outside a scene folder needs the grid's camera.
+  fs::remove(dir / "gt/s0/1.npy");
+  o.surface = true;
+  EXPECT_THROW(RunEvalVoxel(o), UsageError);
+  EXPECT_NE(ErrorOf([&] { RunEvalVoxel(o); }).find("or --no-surface for IoU only"), std::string::npos);
 }
 
 }  // namespace

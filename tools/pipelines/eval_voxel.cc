@@ -103,9 +103,16 @@ EvalVoxelReport RunEvalVoxel(const EvalVoxelOptions& o, ProgressReporter& progre
                                ShapeText(g.shape) + " (" + gt_file.string() + ")");
     all_labels = all_labels && g.dtype == NpyDtype::kU2 && p.dtype == NpyDtype::kU2;
     loaded.emplace_back(PredictionLabels(g, gt_file.string(), 0.5), PredictionLabels(p, pred_file.string(), o.threshold));
-    if (o.surface)
-      grids.push_back(ResolveFruxelGrid(o.grid, gt_file.string(), static_cast<int>(g.shape[1]),
-                                        static_cast<int>(g.shape[0]), static_cast<int>(g.shape[2])));
+    if (o.surface) {
+      try {
+        grids.push_back(ResolveFruxelGrid(o.grid, gt_file.string(), static_cast<int>(g.shape[1]),
+                                          static_cast<int>(g.shape[0]), static_cast<int>(g.shape[2])));
+      } catch (const UsageError&) {
+        throw UsageError(gt_file.string() + ": the surface distance needs the GT's fruxel grid: --K fx,fy,cx,cy or "
+                         "--fov DEG (with --near, --far, --downsample; found automatically for a file in a gtforge "
+                         "scene folder), or --no-surface for IoU only");
+      }
+    }
   }
   r.mode = all_labels ? "labels" : "occupancy";
   double surface_sum = 0;
