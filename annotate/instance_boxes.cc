@@ -3,6 +3,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/optimal_bounding_box.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -69,10 +70,27 @@ OrientedBox FitOrientedBox(const std::vector<Eigen::Vector3d>& points, const Eig
   return Canonical(b);
 }
 
+namespace {
+
+// Whether the points leave a line: CGAL's optimal box needs a convex hull of at least 3 points
+// (its precondition; a release build does not check it), so all-collinear or coincident points
+// keep the upright box.
+bool LeavesALine(const std::vector<Eigen::Vector3d>& points) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3d& p : points) scatter += (p - mean) * (p - mean).transpose();
+  const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter, Eigen::EigenvaluesOnly).eigenvalues();
+  return ev[2] > 0 && ev[1] > 1e-12 * ev[2];  // ascending: the two largest spreads both non-zero
+}
+
+}  // namespace
+
 OrientedBox MinVolumeOrientedBox(const std::vector<Eigen::Vector3d>& points, const UprightBox& upright) {
   const Eigen::Matrix3d yaw_axes = Eigen::AngleAxisd(upright.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   OrientedBox best = FitOrientedBox(points, yaw_axes);
-  if (points.size() < 4) return best;  // CGAL refuses fewer than 4 points
+  if (points.size() < 4 || !LeavesALine(points)) return best;  // CGAL refuses fewer than 4 points, or a line
   std::vector<Kernel::Point_3> pts;
   pts.reserve(points.size());
   for (const Eigen::Vector3d& p : points) pts.emplace_back(p.x(), p.y(), p.z());
