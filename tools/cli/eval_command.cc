@@ -114,6 +114,7 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
   });
   AddEvalPoseCommand(*eval, exit_code);
   AddEvalVoxelCommand(*eval, exit_code);
+  AddEvalMaskCommand(*eval, exit_code);
 
 }
 

@@ -8,5 +8,6 @@ namespace gtforge {
 
 void AddEvalPoseCommand(CLI::App& eval, int& exit_code);
 void AddEvalVoxelCommand(CLI::App& eval, int& exit_code);
+void AddEvalMaskCommand(CLI::App& eval, int& exit_code);
 
 }  // namespace gtforge

@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include "formats/dataset_paths.h"
+#include "tools/pipelines/eval_targets.h"
 #include "libdata/pose_matching.h"
 
 namespace gtforge {
@@ -56,18 +57,6 @@ void CheckRows(const fs::path& csv, const std::vector<BopPoseResult>& rows, cons
   }
 }
 
-std::vector<int> SceneIdsOfSplit(const fs::path& split_dir) {
-  if (!fs::is_directory(split_dir)) throw std::runtime_error(split_dir.string() + ": split folder not found (--split)");
-  std::vector<int> ids;
-  for (const auto& e : fs::directory_iterator(split_dir)) {
-    const std::string n = e.path().filename().string();
-    if (e.is_directory() && !n.empty() && n.size() <= 9 && n.find_first_not_of("0123456789") == std::string::npos)
-      ids.push_back(std::stoi(n));
-  }
-  std::sort(ids.begin(), ids.end());
-  return ids;
-}
-
 }  // namespace
 
 PoseEvalInputs ReadPoseEvalInputs(const fs::path& dataset, const std::string& split, const fs::path& pred_csv,
@@ -84,70 +73,23 @@ PoseEvalInputs ReadPoseEvalInputs(const fs::path& dataset, const std::string& sp
     if (!(info.diameter > 0))
       throw std::runtime_error(paths.ModelsInfoPath().string() + ": obj " + std::to_string(obj_id) + ": diameter must be > 0");
 
-  // Targets: (scene, image) -> obj_id -> inst_count.
-  std::map<ImageKey, std::map<int, int>> targets;
-  fs::path tpath = targets_path;
-  if (tpath.empty() && fs::exists(paths.TestTargetsPath())) tpath = paths.TestTargetsPath();
-  const bool from_file = !tpath.empty();
-  if (from_file) {
-    in.targets_source = tpath.string();
-    for (const TestTarget& t : ReadTestTargets(tpath)) {
-      if (t.inst_count <= 0)
-        throw std::runtime_error(tpath.string() + ": scene " + std::to_string(t.scene_id) + " im " + std::to_string(t.im_id) +
-                                 " obj " + std::to_string(t.obj_id) + ": inst_count must be > 0");
-      targets[{t.scene_id, t.im_id}][t.obj_id] = t.inst_count;
-    }
-  } else {
-    in.targets_source = "every GT with visib_fract >= 0.1 (no " + paths.TestTargetsPath().filename().string() + ")";
-  }
-  std::set<int> scene_ids;
-  if (from_file) {
-    for (const auto& [key, objs] : targets) scene_ids.insert(key.first);
-  } else {
-    for (int s : SceneIdsOfSplit(dataset / split)) scene_ids.insert(s);
-  }
-
+  const EvalTargets targets = ReadEvalTargets(paths, split, targets_path);
+  in.targets_source = targets.source;
+  const std::set<ImageKey>& dataset_images = targets.dataset_images;
   std::map<ImageKey, PoseEvalImage> images;
-  std::set<ImageKey> dataset_images;
-  for (int scene_id : scene_ids) {
-    const fs::path dir = paths.SceneDir(split, scene_id);
-    if (!fs::is_directory(dir)) throw std::runtime_error(dir.string() + ": scene folder of a target not found");
-    const BopScene scene = ReadBopSceneFolder(dir);
-    if (scene.gt_info.empty() && !scene.gt.empty())
-      throw std::runtime_error(paths.SceneGtInfoPath(dir).string() + ": not found (eval pose needs visib_fract)");
-    for (const auto& [im_id, gts] : scene.gt) {
-      const ImageKey key{scene_id, im_id};
-      dataset_images.insert(key);
-      std::map<int, int> im_targets;
-      if (from_file) {
-        auto t = targets.find(key);
-        if (t == targets.end()) continue;
-        im_targets = t->second;
-      } else {
-        for (size_t g = 0; g < gts.size(); ++g)
-          if (scene.gt_info.at(im_id)[g].visib_fract >= 0.1) ++im_targets[gts[g].obj_id];
-        if (im_targets.empty()) continue;
-      }
-      auto cam = scene.camera.find(im_id);
-      if (cam == scene.camera.end())
-        throw std::runtime_error(paths.SceneCameraPath(dir).string() + ": no entry for im_id " + std::to_string(im_id));
-      PoseEvalImage& im = images[key];
-      im.scene_id = scene_id;
-      im.im_id = im_id;
-      im.camera = cam->second;
-      im.gt = gts;
-      for (const GtInfo& info : scene.gt_info.at(im_id)) im.visib_fract.push_back(info.visib_fract);
-      im.inst_count = im_targets;
-      im.depth_path = paths.DepthPath(dir, im_id);
-      for (const auto& [obj_id, n] : im_targets)
-        if (!in.models_info.count(obj_id))
-          throw std::runtime_error(in.targets_source + ": target obj_id " + std::to_string(obj_id) + " is not in models_info.json");
-    }
+  for (const EvalTargetImage& t : targets.images) {
+    for (const auto& [obj_id, n] : t.inst_count)
+      if (!in.models_info.count(obj_id))
+        throw std::runtime_error(in.targets_source + ": target obj_id " + std::to_string(obj_id) + " is not in models_info.json");
+    PoseEvalImage& im = images[{t.scene_id, t.im_id}];
+    im.scene_id = t.scene_id;
+    im.im_id = t.im_id;
+    im.camera = t.camera;
+    im.gt = t.gt;
+    im.visib_fract = t.visib_fract;
+    im.inst_count = t.inst_count;
+    im.depth_path = paths.DepthPath(t.scene_dir, t.im_id);
   }
-  for (const auto& [key, objs] : targets)
-    if (!images.count(key))
-      throw std::runtime_error(tpath.string() + ": target scene " + std::to_string(key.first) + " im " +
-                               std::to_string(key.second) + " has no entry in " + split + "'s scene_gt.json");
 
   // Estimates, grouped by image and object in CSV order, then the inst_count best of each.
   const std::vector<BopPoseResult> rows = ReadBopResults(pred_csv);
