@@ -39,9 +39,11 @@ IouSummary SummarizeIous(const std::vector<double>& ious) {
   return s;
 }
 
-std::vector<int> AssignDetectionsToGts(const std::vector<std::vector<double>>& ious, const std::vector<double>& scores) {
+std::vector<int> AssignDetectionsToGts(const std::vector<std::vector<double>>& ious, const std::vector<double>& scores,
+                                       size_t G) {
   if (ious.size() != scores.size()) throw std::invalid_argument("AssignDetectionsToGts: sizes differ");
-  const size_t G = ious.empty() ? 0 : ious[0].size();
+  for (const std::vector<double>& row : ious)
+    if (row.size() != G) throw std::invalid_argument("AssignDetectionsToGts: a row does not cover every GT");
   std::vector<int> order(scores.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return scores[a] > scores[b]; });

@@ -3,6 +3,7 @@
 // whose IoU is > 0.7, strictly, as clean-pvnet's `mask_ap.append(iou > 0.7)`).
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 namespace gtforge {
@@ -24,7 +25,9 @@ double LinearQuantile(const std::vector<double>& sorted_values, double q);
 
 // One image and object: detections (scored masks) assigned one-to-one to GT instances for the
 // per-instance IoU. Detections in decreasing score (stable), each takes the still unassigned GT
-// with the highest IoU > 0 (ties: the first GT). `ious[d][g]`. Returns per GT the detection or -1.
-std::vector<int> AssignDetectionsToGts(const std::vector<std::vector<double>>& ious, const std::vector<double>& scores);
+// with the highest IoU > 0 (ties: the first GT). `ious[d][g]` for `num_gts` GTs. Returns per GT the
+// detection or -1.
+std::vector<int> AssignDetectionsToGts(const std::vector<std::vector<double>>& ious, const std::vector<double>& scores,
+                                       size_t num_gts);
 
 }  // namespace gtforge

@@ -32,7 +32,7 @@ std::vector<int> PredictionOfGts(const MaskEvalImage& im, const std::vector<int>
       ious[d][g] = RleIou(det.mask, det.area, gt.mask, gt.area);
     }
   }
-  const std::vector<int> assigned = AssignDetectionsToGts(ious, scores);
+  const std::vector<int> assigned = AssignDetectionsToGts(ious, scores, gts.size());
   for (size_t g = 0; g < gts.size(); ++g) out[g] = assigned[g] < 0 ? -1 : dets[assigned[g]];
   return out;
 }
