@@ -46,5 +46,9 @@ void AddPathBench(CLI::App& bench, int& exit_code);
 // sample: ImVoxelNet training samples/s against the read+decode floor of the same images and a
 // numpy implementation of the same encoder.
 void AddSampleBench(CLI::App& bench, int& exit_code);
+// eval-mask: mask IoU on RLE runs against a per-pixel loop, and the whole eval mask scoring.
+void AddEvalMaskBench(CLI::App& bench, int& exit_code);
+// eval-voxel: eval voxel's IoU and surface distance against naive loops of the same metrics.
+void AddEvalVoxelBench(CLI::App& bench, int& exit_code);
 
 }  // namespace gtforge
