@@ -6,21 +6,28 @@
 namespace gtforge {
 
 MaskRle RleFromRowMajor(const uint8_t* mask, int width, int height) {
+  // A column-major 0/1 copy made in square tiles (reading a column of a row-major image touches
+  // one cache line per pixel), then one linear scan for the runs.
+  constexpr int kTile = 64;
+  const size_t w = static_cast<size_t>(width), h = static_cast<size_t>(height);
+  std::vector<uint8_t> col(w * h);
+  for (size_t y0 = 0; y0 < h; y0 += kTile)
+    for (size_t x0 = 0; x0 < w; x0 += kTile)
+      for (size_t y = y0; y < std::min(h, y0 + kTile); ++y)
+        for (size_t x = x0; x < std::min(w, x0 + kTile); ++x) col[x * h + y] = mask[y * w + x] != 0;
   MaskRle rle;
   rle.width = width;
   rle.height = height;
   uint8_t current = 0;
   uint32_t run = 0;
-  for (int x = 0; x < width; ++x)
-    for (int y = 0; y < height; ++y) {
-      const uint8_t v = mask[static_cast<size_t>(y) * width + x] != 0;
-      if (v != current) {
-        rle.counts.push_back(run);
-        run = 0;
-        current = v;
-      }
-      ++run;
+  for (uint8_t v : col) {
+    if (v != current) {
+      rle.counts.push_back(run);
+      run = 0;
+      current = v;
     }
+    ++run;
+  }
   rle.counts.push_back(run);
   return rle;
 }
