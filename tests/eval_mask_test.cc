@@ -253,6 +253,25 @@ TEST_F(EvalMaskDataset, MatchesIndependentCocoEvalAndAp70) {
   EXPECT_LT(ref["AP"].get<double>(), 0.9);
 }
 
+// A split scene that no target names: its entries are skipped and counted, not refused.
+TEST_F(EvalMaskDataset, EntriesOfScenesWithoutTargetsAreCounted) {
+  const DatasetPaths paths(Dataset(), DatasetLayout::kBop);
+  std::vector<TestTarget> scene0;
+  for (const TestTarget& t : ReadTestTargets(paths.TestTargetsPath()))
+    if (t.scene_id == 0) scene0.push_back(t);
+  WriteTestTargets(paths.TestTargetsPath(), scene0);
+  WriteResults(dir_ / "res.json", true);
+  EvalMaskOptions o;
+  o.dataset = Dataset();
+  o.pred = dir_ / "res.json";
+  o.output = dir_ / "out";
+  const EvalMaskReport r = RunEvalMask(o, SilentProgress());
+  long long skipped = 0;
+  for (const CocoSegmentationResult& e : results_) skipped += e.scene_id == 1 || e.image_id == 3;
+  EXPECT_EQ(r.inputs.counts.image_not_a_target, skipped);
+  EXPECT_EQ(r.inputs.images.size(), 3u);
+}
+
 TEST_F(EvalMaskDataset, PngPredictionsOfTheGtScoreOne) {
   // The split folder itself mirrors PRED/{scene}/mask_visib/{im}_{gt}.png.
   const testing::CommandResult r =

@@ -26,9 +26,11 @@ bool AllDigits(const std::string& s) {
 }
 
 // The PNGs of a prediction folder: (scene, im, gt) -> file, each checked against the split.
-// `gt_counts`: the GT count of each target image, -1 for the split's other images (not checked).
+// `gt_counts`: the GT count of each target image, -1 for the other images read (not checked).
+// PNGs of a split scene that no target names (its scene_gt.json not read) are `skipped`.
 std::map<std::tuple<int, int, int>, fs::path> ListPredictionPngs(const fs::path& pred, const std::string& split,
-                                                                 const std::map<ImageKey, int>& gt_counts) {
+                                                                 const std::map<ImageKey, int>& gt_counts,
+                                                                 const std::set<int>& unread_scenes, long long& skipped) {
   std::map<std::tuple<int, int, int>, fs::path> out;
   for (const auto& scene : fs::directory_iterator(pred)) {
     const fs::path visib = scene.path() / "mask_visib";
@@ -37,6 +39,10 @@ std::map<std::tuple<int, int, int>, fs::path> ListPredictionPngs(const fs::path&
     if (!AllDigits(sname)) throw std::runtime_error(scene.path().string() + ": expected a scene folder named by its scene_id");
     const int scene_id = std::stoi(sname);
     for (const auto& f : fs::directory_iterator(visib)) {
+      if (unread_scenes.count(scene_id)) {
+        ++skipped;
+        continue;
+      }
       const std::string name = f.path().filename().string();
       const size_t us = name.find('_');
       const std::string stem = f.path().stem().string();
@@ -92,6 +98,9 @@ MaskEvalInputs ReadMaskEvalInputs(const fs::path& dataset, const std::string& sp
   for (const ImageKey& k : targets.dataset_images)
     if (!gt_counts.count(k)) gt_counts[k] = -1;
 
+  std::set<int> unread_scenes = targets.split_scenes;  // split scenes that no target names
+  for (const ImageKey& k : targets.dataset_images) unread_scenes.erase(k.first);
+
   std::map<ImageKey, size_t> index;
   for (const EvalTargetImage& t : targets.images) {
     index[{t.scene_id, t.im_id}] = in.images.size();
@@ -112,8 +121,11 @@ MaskEvalInputs ReadMaskEvalInputs(const fs::path& dataset, const std::string& sp
 
   std::map<std::tuple<int, int, int>, fs::path> pngs;
   if (in.pred_format == "png") {
-    pngs = ListPredictionPngs(pred, split, gt_counts);
-    in.counts.pred_entries = static_cast<long long>(pngs.size());
+    pngs = ListPredictionPngs(pred, split, gt_counts, unread_scenes, in.counts.image_not_a_target);
+    in.counts.pred_entries = static_cast<long long>(pngs.size()) + in.counts.image_not_a_target;
+    if (in.counts.pred_entries == 0)
+      throw std::runtime_error(pred.string() + ": no mask PNG found (expected {scene_id:06d}/mask_visib/"
+                               "{im_id:06d}_{gt_id:06d}.png below it)");
     for (const auto& [key, file] : pngs)
       if (!index.count({std::get<0>(key), std::get<1>(key)})) ++in.counts.image_not_a_target;
   }
@@ -158,9 +170,6 @@ MaskEvalInputs ReadMaskEvalInputs(const fs::path& dataset, const std::string& sp
   bool times = !results.empty();
   for (CocoSegmentationResult& r : results) {
     const std::string where = pred.string() + ": [" + std::to_string(r.index) + "]";
-    if (!gt_counts.count({r.scene_id, r.image_id}))
-      throw std::runtime_error(where + ".image_id: scene_id " + std::to_string(r.scene_id) + " image_id " +
-                               std::to_string(r.image_id) + " is not in " + split + "'s scene_gt.json");
     if (!objs.count(r.category_id))
       throw std::runtime_error(where + ".category_id: " + std::to_string(r.category_id) +
                                " is not an object of models_info.json");
@@ -168,6 +177,13 @@ MaskEvalInputs ReadMaskEvalInputs(const fs::path& dataset, const std::string& sp
       throw std::runtime_error(where + ".segmentation.size: [" + std::to_string(r.mask.height) + ", " +
                                std::to_string(r.mask.width) + "], expected the dataset's [height, width] = [" +
                                std::to_string(in.height) + ", " + std::to_string(in.width) + "]");
+    if (unread_scenes.count(r.scene_id)) {  // a scene of the split without targets
+      ++in.counts.image_not_a_target;
+      continue;
+    }
+    if (!gt_counts.count({r.scene_id, r.image_id}))
+      throw std::runtime_error(where + ".image_id: scene_id " + std::to_string(r.scene_id) + " image_id " +
+                               std::to_string(r.image_id) + " is not in " + split + "'s scene_gt.json");
     if (r.time < 0) times = false;
     else time_of_image.emplace(ImageKey{r.scene_id, r.image_id}, r.time);
     auto im = index.find({r.scene_id, r.image_id});

@@ -46,11 +46,11 @@ EvalTargets ReadEvalTargets(const DatasetPaths& paths, const std::string& split,
   } else {
     out.source = "every GT with visib_fract >= 0.1 (no " + paths.TestTargetsPath().filename().string() + ")";
   }
-  std::set<int> scene_ids;
+  for (int s : SceneIdsOfSplit(paths.root / split)) out.split_scenes.insert(s);
+  std::set<int> scene_ids = out.split_scenes;
   if (from_file) {
+    scene_ids.clear();
     for (const auto& [key, objs] : targets) scene_ids.insert(key.first);
-  } else {
-    for (int s : SceneIdsOfSplit(paths.root / split)) scene_ids.insert(s);
   }
 
   std::map<ImageKey, EvalTargetImage> images;

@@ -30,6 +30,7 @@ struct EvalTargets {
   std::filesystem::path file;            // the targets file; empty for the visib_fract rule
   std::vector<EvalTargetImage> images;   // target images, by (scene_id, im_id)
   std::set<std::pair<int, int>> dataset_images;  // (scene_id, im_id) of every image of the scenes read
+  std::set<int> split_scenes;  // every scene folder of the split (read or not)
 };
 
 // `targets_path`, else DATASET/test_targets_bop19.json when present, else the visib_fract rule
