@@ -84,18 +84,19 @@ MaskEvalInputs RandomInputs(const EvalMaskBenchArgs& a) {
   return in;
 }
 
-// Seconds of the IoUs of every same-object pair of `im`: on the RLEs, and by the per-pixel loop
-// over bitmaps unpacked beforehand (the unpacking is not timed).
-std::pair<double, double> ImageIouSeconds(const MaskEvalImage& im, double& sink) {
-  const double rle = SecondsOf([&] {
-    for (const MaskEvalDetection& d : im.dets)
-      for (const MaskEvalGt& g : im.gts)
-        if (d.obj_id == g.obj_id) sink += RleIou(d.mask, d.area, g.mask, g.area);
-  });
+// IoUs of every same-object pair of `im` on the RLEs.
+void RleIous(const MaskEvalImage& im, double& sink) {
+  for (const MaskEvalDetection& d : im.dets)
+    for (const MaskEvalGt& g : im.gts)
+      if (d.obj_id == g.obj_id) sink += RleIou(d.mask, d.area, g.mask, g.area);
+}
+
+// Seconds of the same IoUs by the per-pixel loop over bitmaps unpacked beforehand (not timed).
+double NaiveIouSeconds(const MaskEvalImage& im, double& sink) {
   std::vector<std::vector<uint8_t>> gt_bits, det_bits;
   for (const MaskEvalGt& g : im.gts) gt_bits.push_back(RleToRowMajor(g.mask));
   for (const MaskEvalDetection& d : im.dets) det_bits.push_back(RleToRowMajor(d.mask));
-  const double naive = SecondsOf([&] {
+  return SecondsOf([&] {
     for (size_t d = 0; d < im.dets.size(); ++d)
       for (size_t g = 0; g < im.gts.size(); ++g) {
         if (im.dets[d].obj_id != im.gts[g].obj_id) continue;
@@ -108,7 +109,6 @@ std::pair<double, double> ImageIouSeconds(const MaskEvalImage& im, double& sink)
         sink += uni ? static_cast<double>(inter) / static_cast<double>(uni) : 0.0;
       }
   });
-  return {rle, naive};
 }
 
 int BenchEvalMask(const EvalMaskBenchArgs& a) {
@@ -123,13 +123,11 @@ int BenchEvalMask(const EvalMaskBenchArgs& a) {
   double sink = 0;
   std::vector<double> rle_t, naive_t, score_t;
   for (int r = 0; r < a.repeats; ++r) {
-    double rle = 0, naive = 0;
-    for (const MaskEvalImage& im : in.images) {
-      const auto [x, y] = ImageIouSeconds(im, sink);
-      rle += x;
-      naive += y;
-    }
-    rle_t.push_back(rle);
+    rle_t.push_back(SecondsOf([&] {
+      for (const MaskEvalImage& im : in.images) RleIous(im, sink);
+    }));
+    double naive = 0;
+    for (const MaskEvalImage& im : in.images) naive += NaiveIouSeconds(im, sink);
     naive_t.push_back(naive);
     score_t.push_back(SecondsOf([&] { sink += ScoreMaskEval(in).coco.ap; }));
   }
