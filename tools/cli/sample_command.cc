@@ -30,15 +30,31 @@ void AddSampleCommand(CLI::App& app, int& exit_code) {
       "OUT/show/{k:06d}_rays.png (rays on the views: own rays yellow, other views' rays as segments from first\n"
       "voxel, green, to last voxel, red) and {k:06d}_valid.png (valid-view counts per z slice, box footprints).\n"
       "Samples: every scene in the epoch's shuffled order, or the dataset indices given with --index.\n"
-      "Not yet available: the fruxel and pose encoders.\n"
-      "Example:\n"
+      "--encoder pose and --encoder fruxel read a BOP or SIXD 2017 dataset (DATASET/camera.json or camera.yml);\n"
+      "one sample per annotated frame (scenes in split and id order), augmented from (seed, epoch, index):\n"
+      "  --flip P (horizontal flip: the scene is mirrored, poses and model points with it; K keeps fx > 0),\n"
+      "  --scale LO,HI and --shift F (zoom / shift with K updated; pose only), --jitter B,C,S (colour).\n"
+      "--encoder pose (libdata/pose_encoder.h): per visible object a --crop-size square crop around its visible\n"
+      "  box (side --padding x the box): rgb (N,S,S,3) u8, mask_visib (N,S,S) u8 (mask too with --full-masks),\n"
+      "  K (N,3,3) the crop's camera, crop_from_image (N,2,3), box / box_image (N,4) x,y,w,h, pose (N,3,4)\n"
+      "  [R|t] metres, obj_id, gt_id, visib_fract, model_points (N,--points,3) metres, keypoints_3d (N,K,3)\n"
+      "  when models/keypoints.json exists (`gtforge keypoints DATASET`), frame_K, image_size.\n"
+      "--encoder fruxel (libdata/fruxel_encoder.h; needs `gtforge fruxel DATASET` first): image (H,W,3) u8,\n"
+      "  fruxel (H',W',D) u1 occupancy (--fruxel-target labels: u2 labels as written), front_depth (H',W'),\n"
+      "  K, fruxel_K (the column grid's camera), fruxel_range (z_near, z_far, slice thickness).\n"
+      "  --show writes {k:06d}_crops.png (crops, boxes, projected model points) or {k:06d}_fruxel.png (slices).\n"
+      "Examples:\n"
       "  gtforge scannet images scans/scene0000_00 -o posed --frames 100\n"
       "  gtforge scannet export scans/scene0000_00 -o boxes --layout mmdet3d\n"
       "  gtforge sample posed --boxes boxes --encoder imvoxelnet -o samples --show\n"
+      "  gtforge sample bop_dataset --encoder pose --flip 0.5 --jitter 0.2,0.2,0.2 -o pose_samples --show\n"
+      "  gtforge fruxel bop_dataset && gtforge sample bop_dataset --encoder fruxel -o fruxel_samples --show\n"
       "Exit codes: 0 ok, 1 bad input (nothing is written), 2 usage error.");
   struct Args {
     SampleExportOptions o;
-    std::string dataset, boxes, output, encoder = "imvoxelnet";
+    std::string dataset, boxes, output, encoder = "imvoxelnet", fruxel_target = "occupancy";
+    std::vector<std::string> splits;
+    std::vector<double> scale{1, 1}, jitter{0, 0, 0};
     std::vector<int> voxels{40, 40, 16};
     std::vector<float> voxel_size{0.16f}, origin{0.0f, 0.0f, 0.5f};
     std::vector<size_t> index;
@@ -46,9 +62,25 @@ void AddSampleCommand(CLI::App& app, int& exit_code) {
   };
   auto args = std::make_shared<Args>();
   args->o.dataset.threads = DefaultThreadCount();
-  cmd->add_option("dataset", args->dataset, "folder of posed-image scenes")->required();
+  cmd->add_option("dataset", args->dataset, "folder of posed-image scenes (imvoxelnet) or a BOP / SIXD dataset")->required();
   cmd->add_option("-o,--output", args->output, "output folder")->required();
-  cmd->add_option("--encoder", args->encoder, "imvoxelnet")->check(CLI::IsMember({"imvoxelnet"}));
+  cmd->add_option("--encoder", args->encoder, "imvoxelnet (default), pose or fruxel")
+      ->check(CLI::IsMember({"imvoxelnet", "pose", "fruxel"}));
+  BopTrainingOptions& bop = args->o.bop;
+  cmd->add_option("--splits", args->splits, "pose/fruxel: only these split folders (default: all)")->delimiter(',');
+  cmd->add_option("--crop-size", bop.pose.crop_size, "pose: crop side in pixels (default 128)")->check(CLI::Range(1, 4096));
+  cmd->add_option("--padding", bop.pose.padding, "pose: crop side / visible box side (default 1.5)")->check(CLI::Range(0.1, 100.0));
+  cmd->add_option("--points", bop.pose.points, "pose: model points per object (default 1000)")->check(CLI::Range(1, 1000000));
+  cmd->add_option("--min-pixels", bop.pose.min_pixels, "pose: visible pixels an object needs (default 1)")->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--full-masks", bop.full_masks, "pose: also crop the full silhouettes (mask/)");
+  cmd->add_flag("--need-keypoints", bop.need_keypoints, "pose: refuse a dataset without models/keypoints.json");
+  cmd->add_option("--fruxel-target", args->fruxel_target, "fruxel: occupancy (default) or labels")
+      ->check(CLI::IsMember({"occupancy", "labels"}));
+  cmd->add_option("--flip", bop.augment.flip, "pose/fruxel: probability of a horizontal flip (default 0)")->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--scale", args->scale, "pose: zoom range LO,HI (default 1,1)")->delimiter(',')->expected(2);
+  cmd->add_option("--shift", bop.augment.shift, "pose: largest shift, a fraction of the image size (default 0)")->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--jitter", args->jitter, "pose/fruxel: brightness,contrast,saturation strengths in [0,1] (default 0,0,0)")
+      ->delimiter(',')->expected(3);
   cmd->add_option("--boxes", args->boxes, "`gtforge scannet export` folder with the scenes' boxes");
   cmd->add_option("--scenes", args->o.dataset.data.scenes, "only these scene folders (default: all)")->delimiter(',');
   cmd->add_option("--views", args->o.dataset.views, "views per sample (default 20)")->check(CLI::PositiveNumber);
@@ -68,6 +100,24 @@ void AddSampleCommand(CLI::App& app, int& exit_code) {
     Args& a = *args;
     if (a.voxel_size.size() != 1 && a.voxel_size.size() != 3) throw UsageError("--voxel-size: give 1 or 3 numbers");
     SampleExportOptions o = a.o;
+    o.encoder = a.encoder == "pose" ? SampleEncoder::kPose : a.encoder == "fruxel" ? SampleEncoder::kFruxel : SampleEncoder::kImVoxel;
+    o.bop.data.root = a.dataset;
+    o.bop.data.splits = a.splits;
+    o.bop.seed = o.dataset.seed;
+    o.bop.augment.scale_min = a.scale[0];
+    o.bop.augment.scale_max = a.scale[1];
+    o.bop.augment.brightness = a.jitter[0];
+    o.bop.augment.contrast = a.jitter[1];
+    o.bop.augment.saturation = a.jitter[2];
+    if (a.fruxel_target == "labels") o.bop.fruxel.target = FruxelEncoderOptions::Target::kLabels;
+    try {
+      o.bop.augment.Check();
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
+    if (o.encoder == SampleEncoder::kFruxel && (a.scale[0] != 1 || a.scale[1] != 1 || o.bop.augment.shift != 0))
+      throw UsageError("--scale / --shift: not with --encoder fruxel (they would resample the volume's columns; "
+                       "--flip and --jitter keep fruxel targets exact)");
     o.dataset.data.images = a.dataset;
     o.dataset.data.boxes = a.boxes;
     o.output = a.output;

@@ -1,6 +1,8 @@
 #include "tools/pipelines/sample_export.h"
 
 #include <cstdio>
+#include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <type_traits>
 
@@ -9,6 +11,7 @@
 #include "formats/npy.h"
 #include "formats/output_folder.h"
 #include "libdata/sampler.h"
+#include "tools/pipelines/bop_sample_sheets.h"
 #include "tools/pipelines/sample_sheets.h"
 
 namespace gtforge {
@@ -36,26 +39,80 @@ nlohmann::json OptionsJson(const ImVoxelDatasetOptions& o) {
           {"stride", o.stride}, {"resize_fit", {o.fit_width, o.fit_height}}, {"pad", {o.pad_width, o.pad_height}}};
 }
 
+nlohmann::json OptionsJson(const BopTrainingOptions& o) {
+  const AugmentOptions& a = o.augment;
+  nlohmann::json j = {{"dataset", o.data.root.string()}, {"splits", o.data.splits},
+                      {"augment", {{"flip", a.flip}, {"scale", {a.scale_min, a.scale_max}}, {"shift", a.shift},
+                                   {"brightness", a.brightness}, {"contrast", a.contrast}, {"saturation", a.saturation}}}};
+  if (o.encoder == BopEncoder::kPose)
+    j["pose"] = {{"crop_size", o.pose.crop_size}, {"padding", o.pose.padding}, {"points", o.pose.points},
+                 {"min_pixels", o.pose.min_pixels}, {"full_masks", o.full_masks}};
+  else
+    j["fruxel"] = {{"target", o.fruxel.target == FruxelEncoderOptions::Target::kOccupancy ? "occupancy" : "labels"}};
+  return j;
+}
+
+const char* EncoderName(SampleEncoder e) {
+  return e == SampleEncoder::kImVoxel ? "imvoxelnet" : e == SampleEncoder::kPose ? "pose" : "fruxel";
+}
+
+// One dataset behind the export: its size, samples, names and sheets.
+struct Source {
+  size_t size = 0;
+  uint64_t seed = 0;
+  std::function<Batch(size_t, uint64_t)> get;
+  std::function<std::string(size_t)> scene;
+  std::function<std::vector<std::pair<std::string, Image8>>(const Batch&)> sheets;
+  nlohmann::json options;
+};
+
 }  // namespace
 
 SampleExportResult RunSampleExport(const SampleExportOptions& options, ProgressReporter& reporter) {
   StagedFolder::Options so;
   so.overwrite = options.overwrite;
   StagedFolder staged(options.output, so);  // refuses a bad or foreign output before any work
-  const ImVoxelDataset dataset(options.dataset);
+  Source src;
+  std::shared_ptr<const ImVoxelDataset> imvoxel;
+  std::shared_ptr<const BopTrainingDataset> bop;
+  if (options.encoder == SampleEncoder::kImVoxel) {
+    imvoxel = std::make_shared<const ImVoxelDataset>(options.dataset);
+    src = {imvoxel->size(), options.dataset.seed, [&](size_t i, uint64_t e) { return imvoxel->Get(i, e); },
+           [&](size_t i) { return imvoxel->scenes()[i].name; },
+           [&](const Batch& b) {
+             return std::vector<std::pair<std::string, Image8>>{
+                 {"rays", RaySheet(b, options.dataset.stride)}, {"valid", ValidSheet(b, options.dataset.encoder.grid)}};
+           },
+           OptionsJson(options.dataset)};
+  } else {
+    BopTrainingOptions o = options.bop;
+    o.encoder = options.encoder == SampleEncoder::kPose ? BopEncoder::kPose : BopEncoder::kFruxel;
+    bop = std::make_shared<const BopTrainingDataset>(o);
+    const bool pose = o.encoder == BopEncoder::kPose;
+    src = {bop->size(), o.seed, [&](size_t i, uint64_t e) { return bop->Get(i, e); },
+           [&](size_t i) {
+             const BopFrameId& id = bop->reader().id(i);
+             return id.split + "/" + std::to_string(id.scene_id) + "/" + std::to_string(id.im_id);
+           },
+           [pose](const Batch& b) {
+             return std::vector<std::pair<std::string, Image8>>{
+                 {pose ? "crops" : "fruxel", pose ? PoseSheet(b) : FruxelSampleSheet(b)}};
+           },
+           OptionsJson(o)};
+  }
   std::vector<size_t> indices = options.indices;
   if (indices.empty())
-    for (uint32_t i : EpochOrder(dataset.size(), options.dataset.seed, options.epoch)) indices.push_back(i);
+    for (uint32_t i : EpochOrder(src.size, src.seed, options.epoch)) indices.push_back(i);
   for (size_t i : indices)
-    if (i >= dataset.size())
+    if (i >= src.size)
       throw std::invalid_argument("sample: index " + std::to_string(i) + " is out of range (the dataset has " +
-                                  std::to_string(dataset.size()) + " scenes)");
+                                  std::to_string(src.size) + " samples)");
   SampleExportResult result;
   nlohmann::json samples = nlohmann::json::array();
   {
     ProgressTask progress(reporter, "sample", static_cast<long long>(indices.size()));
     for (size_t k = 0; k < indices.size(); ++k) {
-      const Batch b = dataset.Get(indices[k], options.epoch);
+      const Batch b = src.get(indices[k], options.epoch);
       const std::string name = SampleName(k);
       fs::create_directories(staged.path() / name);
       nlohmann::json arrays = nlohmann::json::object(), info = nlohmann::json::object();
@@ -69,23 +126,26 @@ SampleExportResult RunSampleExport(const SampleExportOptions& options, ProgressR
         ++result.arrays;
       }
       for (const auto& [key, value] : b.info) info[key] = value;
-      nlohmann::json entry = {{"index", indices[k]}, {"scene", dataset.scenes()[indices[k]].name},
-                              {"info", info}, {"arrays", arrays}};
+      nlohmann::json entry = {{"index", indices[k]}, {"scene", src.scene(indices[k])}, {"info", info}, {"arrays", arrays}};
       if (options.show) {
         fs::create_directories(staged.path() / "show");
-        WritePng(staged.path() / "show" / (name + "_rays.png"), RaySheet(b, options.dataset.stride));
-        WritePng(staged.path() / "show" / (name + "_valid.png"), ValidSheet(b, options.dataset.encoder.grid));
-        entry["show"] = {"show/" + name + "_rays.png", "show/" + name + "_valid.png"};
-        result.sheets += 2;
+        nlohmann::json shown = nlohmann::json::array();
+        for (const auto& [kind, image] : src.sheets(b)) {
+          const std::string file = "show/" + name + "_" + kind + ".png";
+          WritePng(staged.path() / file, image);
+          shown.push_back(file);
+          ++result.sheets;
+        }
+        entry["show"] = shown;
       }
       samples.push_back(std::move(entry));
       ++result.samples;
       progress.Advance();
     }
   }
-  const nlohmann::json index = {{"format", "gtforge sample 1"}, {"encoder", "imvoxelnet"},
-                                {"seed", options.dataset.seed}, {"epoch", options.epoch},
-                                {"options", OptionsJson(options.dataset)}, {"samples", samples}};
+  const nlohmann::json index = {{"format", "gtforge sample 1"}, {"encoder", EncoderName(options.encoder)},
+                                {"seed", src.seed}, {"epoch", options.epoch},
+                                {"options", src.options}, {"samples", samples}};
   WriteFileAtomic(staged.path() / "index.json", index.dump(1) + "\n");
   staged.Commit();
   return result;
