@@ -30,4 +30,9 @@ if(TARGET gtforge_python AND NOT GTFORGE_SANITIZE)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_dataloader_test.py
                    $<TARGET_FILE:gtforge> $<TARGET_FILE_DIR:gtforge_python> ${PROJECT_SOURCE_DIR})
   set_tests_properties(python_dataloader PROPERTIES TIMEOUT 300)
+  # gtforge.BopDataset (pose and fruxel samples) under a DataLoader with 2 workers, checked in numpy.
+  add_test(NAME python_bop
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_bop_test.py
+                   $<TARGET_FILE:gtforge> $<TARGET_FILE_DIR:gtforge_python> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python_bop PROPERTIES TIMEOUT 300)
 endif()

@@ -1,6 +1,7 @@
 // The Python module `gtforge` (pybind11): the training core's datasets, sampler and encoders,
 // returning numpy arrays that own the C++ buffers (moved, not copied). A sample is a dict of
-// arrays (names and shapes: tools/pipelines/imvoxel_dataset.h, libdata/imvoxel_encoder.h) plus
+// arrays (names and shapes: tools/pipelines/imvoxel_dataset.h, libdata/imvoxel_encoder.h;
+// BopDataset: tools/pipelines/bop_training_dataset.h, libdata/pose_encoder.h, fruxel_encoder.h) plus
 // "scene" and the other info strings, so `dataset.get(i, epoch)` can be a torch Dataset's
 // __getitem__ (see README, "Training batches").
 #include <pybind11/numpy.h>
@@ -12,10 +13,12 @@
 #include <array>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "libdata/imvoxel.h"
 #include "libdata/sampler.h"
+#include "tools/pipelines/bop_training_dataset.h"
 #include "tools/pipelines/imvoxel_dataset.h"
 
 namespace py = pybind11;
@@ -72,12 +75,42 @@ ImVoxelDatasetOptions MakeOptions(const std::filesystem::path& images, const std
   return o;
 }
 
+BopTrainingOptions MakeBopOptions(const std::filesystem::path& root, const std::string& encoder,
+                                  const std::vector<std::string>& splits, int crop_size, double padding, int points,
+                                  int min_pixels, bool full_masks, bool need_keypoints, const std::string& fruxel_target,
+                                  double flip, std::array<double, 2> scale, double shift, std::array<double, 3> jitter,
+                                  uint64_t seed) {
+  BopTrainingOptions o;
+  o.data.root = root;
+  o.data.splits = splits;
+  if (encoder != "pose" && encoder != "fruxel") throw std::invalid_argument("encoder: expected 'pose' or 'fruxel'");
+  o.encoder = encoder == "pose" ? BopEncoder::kPose : BopEncoder::kFruxel;
+  o.pose.crop_size = crop_size;
+  o.pose.padding = padding;
+  o.pose.points = points;
+  o.pose.min_pixels = min_pixels;
+  o.full_masks = full_masks;
+  o.need_keypoints = need_keypoints;
+  if (fruxel_target != "occupancy" && fruxel_target != "labels")
+    throw std::invalid_argument("fruxel_target: expected 'occupancy' or 'labels'");
+  if (fruxel_target == "labels") o.fruxel.target = FruxelEncoderOptions::Target::kLabels;
+  o.augment.flip = flip;
+  o.augment.scale_min = scale[0];
+  o.augment.scale_max = scale[1];
+  o.augment.shift = shift;
+  o.augment.brightness = jitter[0];
+  o.augment.contrast = jitter[1];
+  o.augment.saturation = jitter[2];
+  o.seed = seed;
+  return o;
+}
+
 }  // namespace
 }  // namespace gtforge
 
 PYBIND11_MODULE(gtforge, m) {
   using namespace gtforge;
-  m.doc() = "gtforge training core: ScanNet multi-view datasets, the sampler and the ImVoxelNet encoder";
+  m.doc() = "gtforge training core: ScanNet multi-view and BOP / SIXD datasets, the sampler, the ImVoxelNet, pose and fruxel encoders";
 
   py::class_<ImVoxelDataset>(m, "ImVoxelDataset",
                              "ImVoxelNet samples from `gtforge scannet images` / mmdet3d posed_images folders.\n"
@@ -111,6 +144,43 @@ PYBIND11_MODULE(gtforge, m) {
         for (const MultiViewScene& s : d.scenes()) names.push_back(s.name);
         return names;
       });
+
+  py::class_<BopTrainingDataset>(m, "BopDataset",
+                                 "Pose or fruxel samples of a BOP / SIXD dataset (one per annotated frame), augmented\n"
+                                 "from (seed, epoch, index). get(index, epoch) -> dict of numpy arrays: encoder='pose':\n"
+                                 "rgb, mask_visib, K, crop_from_image, box, box_image, pose, obj_id, gt_id, visib_fract,\n"
+                                 "model_points, keypoints_3d (with models/keypoints.json), frame_K, image_size;\n"
+                                 "encoder='fruxel': image, fruxel, front_depth, K, fruxel_K, fruxel_range; plus the info\n"
+                                 "strings split, scene_id, im_id, encoder, mirrored (libdata/pose_encoder.h, fruxel_encoder.h).")
+      .def(py::init([](const std::filesystem::path& root, const std::string& encoder, const std::vector<std::string>& splits,
+                       int crop_size, double padding, int points, int min_pixels, bool full_masks, bool need_keypoints,
+                       const std::string& fruxel_target, double flip, std::array<double, 2> scale, double shift,
+                       std::array<double, 3> jitter, uint64_t seed) {
+             return BopTrainingDataset(MakeBopOptions(root, encoder, splits, crop_size, padding, points, min_pixels,
+                                                      full_masks, need_keypoints, fruxel_target, flip, scale, shift,
+                                                      jitter, seed));
+           }),
+           py::arg("root"), py::arg("encoder") = "pose", py::arg("splits") = std::vector<std::string>(),
+           py::arg("crop_size") = 128, py::arg("padding") = 1.5, py::arg("points") = 1000, py::arg("min_pixels") = 1,
+           py::arg("full_masks") = false, py::arg("need_keypoints") = false, py::arg("fruxel_target") = "occupancy",
+           py::arg("flip") = 0.0, py::arg("scale") = std::array<double, 2>{{1, 1}}, py::arg("shift") = 0.0,
+           py::arg("jitter") = std::array<double, 3>{{0, 0, 0}}, py::arg("seed") = 0)
+      .def("__len__", &BopTrainingDataset::size)
+      .def("get",
+           [](const BopTrainingDataset& d, size_t index, uint64_t epoch) {
+             Batch b;
+             {
+               py::gil_scoped_release release;
+               b = d.Get(index, epoch);
+             }
+             return ToDict(std::move(b));
+           },
+           py::arg("index"), py::arg("epoch") = 0)
+      .def_property_readonly("frames", [](const BopTrainingDataset& d) {
+        std::vector<std::tuple<std::string, int, int>> ids;
+        for (size_t i = 0; i < d.size(); ++i) ids.emplace_back(d.reader().id(i).split, d.reader().id(i).scene_id, d.reader().id(i).im_id);
+        return ids;
+      }, "(split, scene_id, im_id) of every sample");
 
   m.def("epoch_order", [](size_t n, uint64_t seed, uint64_t epoch, bool shuffle) {
     return Indices(EpochOrder(n, seed, epoch, shuffle));
