@@ -48,19 +48,18 @@ void ColourJitter(Image8& rgb, double brightness, double contrast, double satura
   if (rgb.channels < 3) throw std::invalid_argument("colour jitter: expected an RGB image");
   const size_t n = static_cast<size_t>(rgb.width) * rgb.height;
   const int c = rgb.channels;
-  std::vector<float> v(n * 3);
+  uint8_t* d = rgb.data.data();
+  // The three steps are linear: out_k = A v_k + B grey(v) + C with A = s c b, B = (1 - s) c b,
+  // C = (1 - c) mean, mean = b * mean grey(v) (the mean grey after the brightness step).
   double grey_sum = 0;
+  for (size_t p = 0; p < n; ++p) grey_sum += 0.299 * d[p * c] + 0.587 * d[p * c + 1] + 0.114 * d[p * c + 2];
+  const double mean = n ? brightness * grey_sum / n : 0;
+  const float A = static_cast<float>(saturation * contrast * brightness),
+              B = static_cast<float>((1 - saturation) * contrast * brightness), C = static_cast<float>((1 - contrast) * mean);
   for (size_t p = 0; p < n; ++p) {
-    for (int k = 0; k < 3; ++k) v[3 * p + k] = static_cast<float>(rgb.data[p * c + k] * brightness);
-    grey_sum += 0.299 * v[3 * p] + 0.587 * v[3 * p + 1] + 0.114 * v[3 * p + 2];
-  }
-  const float mean = static_cast<float>(n ? grey_sum / n : 0);
-  for (size_t p = 0; p < n; ++p) {
-    float* q = &v[3 * p];
-    for (int k = 0; k < 3; ++k) q[k] = mean + static_cast<float>(contrast) * (q[k] - mean);
-    const float y = 0.299f * q[0] + 0.587f * q[1] + 0.114f * q[2];
-    for (int k = 0; k < 3; ++k)
-      rgb.data[p * c + k] = static_cast<uint8_t>(std::lround(std::clamp(y + static_cast<float>(saturation) * (q[k] - y), 0.f, 255.f)));
+    uint8_t* q = d + p * c;
+    const float y = B * (0.299f * q[0] + 0.587f * q[1] + 0.114f * q[2]) + C;
+    for (int k = 0; k < 3; ++k) q[k] = static_cast<uint8_t>(std::clamp(A * q[k] + y, 0.f, 255.f) + 0.5f);
   }
 }
 

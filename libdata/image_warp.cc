@@ -16,36 +16,35 @@ inline double SourceCoord(int i, double s, double t, int size) {
 }  // namespace
 
 Image8 WarpBilinear(const Image8& src, const PixelMap& m, int width, int height) {
+  // Fixed point: weights in 1/256 steps, the sum rounded half up (>> 16 after + 2^15).
   Image8 out(width, height, src.channels, 0);
   const int c = src.channels;
-  std::vector<int> x0(width), x1(width);
-  std::vector<float> fx(width);
+  std::vector<int> x0(width), x1(width), ax(width);
   std::vector<char> okx(width);
   for (int x = 0; x < width; ++x) {
     const double u = SourceCoord(x, m.sx, m.tx, src.width);
     okx[x] = !std::isnan(u);
     if (!okx[x]) continue;
     const double f = std::floor(u);
-    x0[x] = std::clamp(static_cast<int>(f), 0, src.width - 1);
-    x1[x] = std::clamp(static_cast<int>(f) + 1, 0, src.width - 1);
-    fx[x] = static_cast<float>(u - f);
+    x0[x] = std::clamp(static_cast<int>(f), 0, src.width - 1) * c;
+    x1[x] = std::clamp(static_cast<int>(f) + 1, 0, src.width - 1) * c;
+    ax[x] = static_cast<int>(std::lround((u - f) * 256));
   }
   for (int y = 0; y < height; ++y) {
     const double v = SourceCoord(y, m.sy, m.ty, src.height);
     if (std::isnan(v)) continue;
     const double f = std::floor(v);
     const int y0 = std::clamp(static_cast<int>(f), 0, src.height - 1), y1 = std::clamp(static_cast<int>(f) + 1, 0, src.height - 1);
-    const float fy = static_cast<float>(v - f);
+    const int ay = static_cast<int>(std::lround((v - f) * 256));
     const uint8_t* r0 = &src.data[static_cast<size_t>(y0) * src.width * c];
     const uint8_t* r1 = &src.data[static_cast<size_t>(y1) * src.width * c];
     uint8_t* o = &out.data[static_cast<size_t>(y) * width * c];
     for (int x = 0; x < width; ++x) {
       if (!okx[x]) continue;
-      const float a = fx[x];
+      const int a = ax[x], i0 = x0[x], i1 = x1[x];
       for (int k = 0; k < c; ++k) {
-        const float top = r0[x0[x] * c + k] + a * (r0[x1[x] * c + k] - r0[x0[x] * c + k]);
-        const float bottom = r1[x0[x] * c + k] + a * (r1[x1[x] * c + k] - r1[x0[x] * c + k]);
-        o[x * c + k] = static_cast<uint8_t>(std::lround(std::clamp(top + fy * (bottom - top), 0.f, 255.f)));
+        const int top = r0[i0 + k] * (256 - a) + r0[i1 + k] * a, bottom = r1[i0 + k] * (256 - a) + r1[i1 + k] * a;
+        o[x * c + k] = static_cast<uint8_t>((top * (256 - ay) + bottom * ay + 32768) >> 16);
       }
     }
   }
@@ -65,9 +64,16 @@ Image<T> WarpNearest(const Image<T>& src, const PixelMap& m, int width, int heig
     const double v = SourceCoord(y, m.sy, m.ty, src.height);
     if (std::isnan(v)) continue;
     const int sy = std::clamp(static_cast<int>(std::floor(v + 0.5)), 0, src.height - 1);
-    for (int x = 0; x < width; ++x)
-      if (sx[x] >= 0)
-        for (int k = 0; k < c; ++k) out.at(x, y, k) = src.at(sx[x], sy, k);
+    const T* row = &src.data[static_cast<size_t>(sy) * src.width * c];
+    T* o = &out.data[static_cast<size_t>(y) * width * c];
+    if (c == 1) {
+      for (int x = 0; x < width; ++x)
+        if (sx[x] >= 0) o[x] = row[sx[x]];
+    } else {
+      for (int x = 0; x < width; ++x)
+        if (sx[x] >= 0)
+          for (int k = 0; k < c; ++k) o[x * c + k] = row[sx[x] * c + k];
+    }
   }
   return out;
 }

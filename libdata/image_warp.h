@@ -3,7 +3,7 @@
 // of the destination, u' = sx u + tx, v' = sy v + ty (sx < 0 flips horizontally). A camera
 // K becomes Matrix() * K; a box [x, y, w, h] maps corner to corner. Destination pixel (x', y')
 // samples the source at the map's inverse of its centre: bilinear (colour; no area filtering,
-// so strong minification aliases) or nearest (depth, masks, labels: floor(u + 0.5)). Source
+// so strong minification aliases; weights in 1/256 steps) or nearest (depth, masks, labels: floor(u + 0.5)). Source
 // points outside [-0.5, W - 0.5] x [-0.5, H - 0.5] give 0; inside, border pixels extend.
 #pragma once
 
@@ -34,7 +34,7 @@ struct PixelMap {
   }
 };
 
-// width x height destination, every channel of `source` (rounded to the nearest integer).
+// width x height destination, every channel of `source` (rounded half up).
 Image8 WarpBilinear(const Image8& source, const PixelMap& dest_from_source, int width, int height);
 template <typename T>
 Image<T> WarpNearest(const Image<T>& source, const PixelMap& dest_from_source, int width, int height);

@@ -238,6 +238,12 @@ TEST(Augment, DrawsAreSeededAndJitterIsThePlainFormula) {
   ColourJitter(im, 1, 1, 0);  // no saturation: grey
   EXPECT_EQ(im.data[0], std::lround(0.299 * 110 + 0.587 * 55 + 0.114 * 11));
   EXPECT_EQ(im.data[0], im.data[2]);
+  // Contrast, step by step as documented: v = g + c (v - g), g the image's mean grey.
+  Image8 two(2, 1, 3);
+  two.data = {200, 100, 0, 20, 40, 60};
+  const double g = 0.5 * ((0.299 * 200 + 0.587 * 100) + (0.299 * 20 + 0.587 * 40 + 0.114 * 60));
+  ColourJitter(two, 1, 0.5, 1);
+  for (int k = 0; k < 6; ++k) EXPECT_EQ(two.data[k], std::lround(g + 0.5 * (std::vector<int>{200, 100, 0, 20, 40, 60}[k] - g))) << k;
   o.scale_max = 0.5;
   EXPECT_NE(ErrorOf([&] { o.Check(); }).find("scale_max"), std::string::npos);
 }

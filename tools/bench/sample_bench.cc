@@ -25,6 +25,7 @@
 #include "libdata/sampler.h"
 #include "tools/bench/bench_timing.h"
 #include "tools/bench/benches.h"
+#include "tools/bench/sample_bop_bench.h"
 #include "tools/pipelines/imvoxel_dataset.h"
 
 namespace gtforge {
@@ -136,15 +137,19 @@ double NumpySeconds(const fs::path& dir, const Batch& b, const ImVoxelEncoderOpt
 }  // namespace
 
 void AddSampleBench(CLI::App& bench, int& exit_code) {
-  auto* cmd = bench.add_subcommand("sample", "ImVoxelNet training samples/s against the image decode floor and numpy");
+  auto* cmd = bench.add_subcommand("sample", "Training samples/s per encoder (ImVoxelNet, pose, fruxel) against the read+decode floor");
   cmd->footer(
       "Builds a ScanNet-sized synthetic scene (1296x968 JPEG frames) in a temporary folder; per sample --views\n"
       "views are drawn and encoded into a 40x40x16 grid at 0.16 m with 1000 rays. Prints samples/s of: the\n"
       "read+decode floor of the same images (and decode+resize to 640x480), the encoder alone, and whole samples\n"
       "(decode + resize + encode), on 1 thread and on --threads over samples; and the numpy implementation of the\n"
-      "same encoder (median seconds per sample) as a ratio. Rows are timed in turn within each repeat (medians).");
+      "same encoder (median seconds per sample) as a ratio. Rows are timed in turn within each repeat (medians).\n"
+      "Pose and fruxel (tools/bench/sample_bop_bench.h): a synthetic BOP dataset of --bop-frames 640x480 PNG frames\n"
+      "with 5 objects and 160x120x128 fruxel volumes; augment+encode alone, the read+decode floor of the same files\n"
+      "(rgb + the masks / the fruxel npy) and whole samples. --encoder picks one (default all).");
   struct Args {
-    int views = 20, frames = 40, samples = 8, threads = DefaultThreadCount(), repeats = 5;
+    int views = 20, frames = 40, samples = 8, threads = DefaultThreadCount(), repeats = 5, bop_frames = 8;
+    std::string encoder = "all";
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("--views", args->views, "views per sample (default 20)")->check(CLI::PositiveNumber);
@@ -152,6 +157,10 @@ void AddSampleBench(CLI::App& bench, int& exit_code) {
   cmd->add_option("--samples", args->samples, "samples per timing (default 8)")->check(CLI::PositiveNumber);
   cmd->add_option("--repeats", args->repeats, "timed repeats, median (default 5)")->check(CLI::PositiveNumber);
   cmd->add_option("-j,--threads", args->threads, "threads for the parallel figures (default: all cores)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--encoder", args->encoder, "imvoxelnet, pose, fruxel or all (default)")
+      ->check(CLI::IsMember({"imvoxelnet", "pose", "fruxel", "all"}));
+  cmd->add_option("--bop-frames", args->bop_frames, "pose/fruxel: frames of the synthetic BOP dataset (default 8)")
       ->check(CLI::PositiveNumber);
   cmd->callback([args, &exit_code] {
     const Args& a = *args;
@@ -161,6 +170,10 @@ void AddSampleBench(CLI::App& bench, int& exit_code) {
       fs::path d;
       ~Cleanup() { fs::remove_all(d); }
     } cleanup{dir};
+    if (a.encoder != "imvoxelnet")
+      RunBopSampleBench(dir, a.bop_frames, a.samples, a.threads, a.repeats, a.encoder != "fruxel", a.encoder != "pose");
+    exit_code = 0;
+    if (a.encoder != "imvoxelnet" && a.encoder != "all") return;
     WriteBenchScene(dir / "scenes" / "scene0000_00", a.frames);
     ImVoxelDatasetOptions o;
     o.data.images = dir / "scenes";
