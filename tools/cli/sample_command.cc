@@ -11,11 +11,11 @@ namespace gtforge {
 
 void AddSampleCommand(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand(
-      "sample", "Write training samples of a dataset as npy + a JSON index (and PNG sheets with --show).");
+      "sample", "Write training samples (ImVoxelNet, pose, fruxel) of a dataset as npy + a JSON index (and PNG sheets with --show).");
   cmd->footer(
-      "DATASET: a folder of ScanNet posed-image scenes, as `gtforge scannet images` writes them (index.json per\n"
-      "scene) or mmdet3d's posed_images (intrinsic.txt + {i:05d}.jpg/.txt; needs --boxes from `scannet export\n"
-      "--layout mmdet3d` for its {scene}_axis_align_matrix.npy).\n"
+      "DATASET for --encoder imvoxelnet: a folder of ScanNet posed-image scenes, as `gtforge scannet images`\n"
+      "writes them (index.json per scene) or mmdet3d's posed_images (intrinsic.txt + {i:05d}.jpg/.txt; needs\n"
+      "--boxes from `scannet export --layout mmdet3d` for its {scene}_axis_align_matrix.npy).\n"
       "--encoder imvoxelnet (ImVoxelNet / ImVoxelENet, DESIGN.md 4.7), per sample (one scene, --views drawn as\n"
       "MultiViewPipeline does, from (seed, epoch, index)):\n"
       "  images (n,480,640,3) u8 resized as ImVoxelNet (fit 640x480 keeping the ratio, zero pad), view_ids,\n"
