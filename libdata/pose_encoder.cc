@@ -52,7 +52,7 @@ void EncodePose(const BopFrame& f, const std::map<int, ObjectModel>& models, con
     if (models.at(obj->obj_id).keypoints.size() != keypoint_count) keypoint_count = 0;
   const size_t N = kept.size();
   std::vector<uint8_t> rgb, mask, mask_visib;
-  std::vector<float> K, maps, box, box_image, pose, visib_fract, points, keypoints;
+  std::vector<float> depth, K, maps, box, box_image, pose, visib_fract, points, keypoints;
   std::vector<int32_t> obj_ids, gt_ids;
   const float mirror = f.mirrored ? -1.f : 1.f;
   for (const FrameObject* obj : kept) {
@@ -61,6 +61,7 @@ void EncodePose(const BopFrame& f, const std::map<int, ObjectModel>& models, con
     if (!f.rgb.empty()) Append(rgb, WarpBilinear(f.rgb, m, o.crop_size, o.crop_size));
     if (masks) Append(mask, WarpNearest(obj->mask, m, o.crop_size, o.crop_size));
     if (visib) Append(mask_visib, WarpNearest(obj->mask_visib, m, o.crop_size, o.crop_size));
+    if (!f.depth_mm.empty()) Append(depth, WarpNearest(f.depth_mm, m, o.crop_size, o.crop_size));
     const Eigen::Matrix3d k = m.Matrix() * f.K;
     for (int r = 0; r < 9; ++r) K.push_back(static_cast<float>(k(r / 3, r % 3)));
     maps.insert(maps.end(), {float(m.sx), 0.f, float(m.tx), 0.f, float(m.sy), float(m.ty)});
@@ -85,6 +86,7 @@ void EncodePose(const BopFrame& f, const std::map<int, ObjectModel>& models, con
   if (!f.rgb.empty()) batch.Add("rgb", {N, S, S, 3}, std::move(rgb));
   if (masks) batch.Add("mask", {N, S, S}, std::move(mask));
   if (visib || N == 0) batch.Add("mask_visib", {N, S, S}, std::move(mask_visib));
+  if (!f.depth_mm.empty()) batch.Add("depth", {N, S, S}, std::move(depth));
   batch.Add("K", {N, 3, 3}, std::move(K));
   batch.Add("crop_from_image", {N, 2, 3}, std::move(maps));
   batch.Add("box", {N, 4}, std::move(box));

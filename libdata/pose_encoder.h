@@ -3,6 +3,8 @@
 // seed 002 come in part 2 from these arrays). With N kept objects, S = crop_size, P = points:
 //   rgb           (N, S, S, 3) u8   bilinear crop of the frame's RGB image
 //   mask_visib    (N, S, S) u8      0/1, nearest; mask (N, S, S) u8 too when the frame has masks
+//   depth         (N, S, S) f32     millimetres, nearest (0 = none), when the frame's depth was read
+//                                   (a crop or zoom changes K, not depth)
 //   K             (N, 3, 3) f32     the crop's camera: crop_from_image * frame K
 //   crop_from_image (N, 2, 3) f32   u' = a u + b, v' = c v + d (OpenCV pixel centres)
 //   box           (N, 4) f32        the visible box [x, y, w, h] in crop pixels (w = max - min)

@@ -56,7 +56,7 @@ with tempfile.TemporaryDirectory() as tmp:
     run('keypoints', data, quiet=False)
     run('fruxel', data, '--near', '0.2', '--far', '1.0', '--slices', '64', '--downsample', '2', '--z-test', 'midpoint')
 
-    kwargs = dict(root=data, encoder='pose', crop_size=64, points=200, full_masks=True, flip=0.5,
+    kwargs = dict(root=data, encoder='pose', crop_size=64, points=200, full_masks=True, depth=True, flip=0.5,
                   scale=(0.9, 1.1), jitter=(0.2, 0.2, 0.2), seed=9)
     ds = Frames(**kwargs)
     assert len(ds) == 3 and ds.data.frames[0] == ('train_pbr', 0, 0), ds.data.frames
@@ -68,6 +68,8 @@ with tempfile.TemporaryDirectory() as tmp:
             assert s['rgb'].shape == (n, 64, 64, 3) and s['rgb'].dtype == np.uint8
             assert s['K'].shape == (n, 3, 3) and s['pose'].dtype == np.float32
             assert s['keypoints_3d'].shape == (n, 9, 3), s['keypoints_3d'].shape
+            assert s['depth'].shape == (n, 64, 64) and s['depth'].dtype == np.float32
+            assert (s['depth'][s['mask_visib'] == 1] > 0).all()  # the rendered objects have depth
             for k in range(n):  # numpy: project the model points into the crop's full mask
                 cam = s['model_points'][k] @ s['pose'][k][:, :3].T + s['pose'][k][:, 3]
                 uv = cam @ s['K'][k].T
@@ -95,10 +97,10 @@ with tempfile.TemporaryDirectory() as tmp:
 
     # The npy files of `gtforge sample` for the same seed and options are the same arrays.
     out = os.path.join(tmp, 'samples')
-    run('sample', data, '--encoder', 'pose', '--crop-size', '64', '--points', '200', '--full-masks', '--flip', '0.5',
+    run('sample', data, '--encoder', 'pose', '--crop-size', '64', '--points', '200', '--full-masks', '--depth', '--flip', '0.5',
         '--scale', '0.9,1.1', '--jitter', '0.2,0.2,0.2', '--seed', '9', '--index', '1', '-o', out)
     direct = ds.data.get(1, 0)
-    for name in ('rgb', 'mask', 'K', 'pose', 'model_points'):
+    for name in ('rgb', 'mask', 'depth', 'K', 'pose', 'model_points'):
         assert np.array_equal(np.load(os.path.join(out, '000000', name + '.npy')), direct[name]), name
 
     fr = gtforge.BopDataset(data, encoder='fruxel', flip=0.5, seed=2)

@@ -154,6 +154,28 @@ TEST(PoseEncoder, CropKAgreesWithTheCropsPixelsAndMasks) {
   EXPECT_EQ(b.Find("model_points")->shape, (std::vector<size_t>{2, 5, 3}));
   EXPECT_FLOAT_EQ(b.Get<float>("model_points")[3 * 4], static_cast<float>(testing::BoxCorners(objs[0].size)[8 * 4 / 5].x()));
   EXPECT_EQ(b.Find("keypoints_3d"), nullptr);  // the models have none
+  // Depth crops (wide ones, reaching past the frame): 500 mm inside the frame, 0 outside.
+  o.padding = 8;
+  Batch wide;
+  EncodePose(f, Models(objs), o, wide);
+  const auto& depth = wide.Get<float>("depth");
+  const auto& maps = wide.Get<float>("crop_from_image");
+  int zeros = 0, full = 0;
+  for (size_t n = 0; n < 2; ++n)
+    for (int j = 0; j < 64; ++j)
+      for (int i = 0; i < 64; ++i) {
+        const double u = (i - maps[6 * n + 2]) / maps[6 * n], v = (j - maps[6 * n + 5]) / maps[6 * n + 4];
+        const bool inside = u >= -0.5 && v >= -0.5 && u <= f.width - 0.5 && v <= f.height - 0.5;
+        const bool edge = std::abs(u + 0.5) < 1e-3 || std::abs(v + 0.5) < 1e-3 || std::abs(u - f.width + 0.5) < 1e-3 ||
+                          std::abs(v - f.height + 0.5) < 1e-3;
+        const float d = depth[(n * 64 + j) * 64 + i];
+        if (!edge) {
+          EXPECT_EQ(d, inside ? 500.f : 0.f);
+        }
+        zeros += d == 0, full += d == 500.f;
+      }
+  EXPECT_GT(zeros, 100);
+  EXPECT_GT(full, 100);
 }
 
 TEST(PoseEncoder, SkipsInvisibleObjectsAndNamesAMissingModel) {

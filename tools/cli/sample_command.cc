@@ -35,7 +35,8 @@ void AddSampleCommand(CLI::App& app, int& exit_code) {
       "  --flip P (horizontal flip: the scene is mirrored, poses and model points with it; K keeps fx > 0),\n"
       "  --scale LO,HI and --shift F (zoom / shift with K updated; pose only), --jitter B,C,S (colour).\n"
       "--encoder pose (libdata/pose_encoder.h): per visible object a --crop-size square crop around its visible\n"
-      "  box (side --padding x the box): rgb (N,S,S,3) u8, mask_visib (N,S,S) u8 (mask too with --full-masks),\n"
+      "  box (side --padding x the box): rgb (N,S,S,3) u8, mask_visib (N,S,S) u8 (mask too with --full-masks,\n"
+      "  depth (N,S,S) f4 mm with --depth),\n"
       "  K (N,3,3) the crop's camera, crop_from_image (N,2,3), box / box_image (N,4) x,y,w,h, pose (N,3,4)\n"
       "  [R|t] metres, obj_id, gt_id, visib_fract, model_points (N,--points,3) metres, keypoints_3d (N,K,3)\n"
       "  when models/keypoints.json exists (`gtforge keypoints DATASET`), frame_K, image_size.\n"
@@ -73,6 +74,7 @@ void AddSampleCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--points", bop.pose.points, "pose: model points per object (default 1000)")->check(CLI::Range(1, 1000000));
   cmd->add_option("--min-pixels", bop.pose.min_pixels, "pose: visible pixels an object needs (default 1)")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--full-masks", bop.full_masks, "pose: also crop the full silhouettes (mask/)");
+  cmd->add_flag("--depth", bop.depth, "pose: also crop the depth images (depth (N,S,S) f4, mm)");
   cmd->add_flag("--need-keypoints", bop.need_keypoints, "pose: refuse a dataset without models/keypoints.json");
   cmd->add_option("--fruxel-target", args->fruxel_target, "fruxel: occupancy (default) or labels")
       ->check(CLI::IsMember({"occupancy", "labels"}));

@@ -28,6 +28,7 @@ BopReadOptions BopTrainingDataset::Reads() const {
   if (options_.encoder == BopEncoder::kPose) {
     r.masks_visib = true;
     r.masks = options_.full_masks;
+    r.depth = options_.depth;
   } else {
     r.masks_visib = false;
     r.fruxel = true;

@@ -29,6 +29,7 @@ struct BopTrainingOptions {
   FruxelEncoderOptions fruxel;
   AugmentOptions augment;
   bool full_masks = false;     // pose: also the full silhouettes (mask/)
+  bool depth = false;          // pose: also the depth crops (depth/, mm)
   bool need_keypoints = false;  // pose: refuse a dataset without models/keypoints.json
   uint64_t seed = 0;
 };

@@ -46,7 +46,7 @@ nlohmann::json OptionsJson(const BopTrainingOptions& o) {
                                    {"brightness", a.brightness}, {"contrast", a.contrast}, {"saturation", a.saturation}}}};
   if (o.encoder == BopEncoder::kPose)
     j["pose"] = {{"crop_size", o.pose.crop_size}, {"padding", o.pose.padding}, {"points", o.pose.points},
-                 {"min_pixels", o.pose.min_pixels}, {"full_masks", o.full_masks}};
+                 {"min_pixels", o.pose.min_pixels}, {"full_masks", o.full_masks}, {"depth", o.depth}};
   else
     j["fruxel"] = {{"target", o.fruxel.target == FruxelEncoderOptions::Target::kOccupancy ? "occupancy" : "labels"}};
   return j;

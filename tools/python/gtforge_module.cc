@@ -77,8 +77,8 @@ ImVoxelDatasetOptions MakeOptions(const std::filesystem::path& images, const std
 
 BopTrainingOptions MakeBopOptions(const std::filesystem::path& root, const std::string& encoder,
                                   const std::vector<std::string>& splits, int crop_size, double padding, int points,
-                                  int min_pixels, bool full_masks, bool need_keypoints, const std::string& fruxel_target,
-                                  double flip, std::array<double, 2> scale, double shift, std::array<double, 3> jitter,
+                                  int min_pixels, bool full_masks, bool depth, bool need_keypoints,
+                                  const std::string& fruxel_target, double flip, std::array<double, 2> scale, double shift, std::array<double, 3> jitter,
                                   uint64_t seed) {
   BopTrainingOptions o;
   o.data.root = root;
@@ -90,6 +90,7 @@ BopTrainingOptions MakeBopOptions(const std::filesystem::path& root, const std::
   o.pose.points = points;
   o.pose.min_pixels = min_pixels;
   o.full_masks = full_masks;
+  o.depth = depth;
   o.need_keypoints = need_keypoints;
   if (fruxel_target != "occupancy" && fruxel_target != "labels")
     throw std::invalid_argument("fruxel_target: expected 'occupancy' or 'labels'");
@@ -148,21 +149,23 @@ PYBIND11_MODULE(gtforge, m) {
   py::class_<BopTrainingDataset>(m, "BopDataset",
                                  "Pose or fruxel samples of a BOP / SIXD dataset (one per annotated frame), augmented\n"
                                  "from (seed, epoch, index). get(index, epoch) -> dict of numpy arrays: encoder='pose':\n"
-                                 "rgb, mask_visib, K, crop_from_image, box, box_image, pose, obj_id, gt_id, visib_fract,\n"
+                                 "rgb, mask_visib (mask with full_masks, depth in mm with depth), K, crop_from_image, box,\n"
+                                 "box_image, pose, obj_id, gt_id, visib_fract,\n"
                                  "model_points, keypoints_3d (with models/keypoints.json), frame_K, image_size;\n"
                                  "encoder='fruxel': image, fruxel, front_depth, K, fruxel_K, fruxel_range; plus the info\n"
                                  "strings split, scene_id, im_id, encoder, mirrored (libdata/pose_encoder.h, fruxel_encoder.h).")
       .def(py::init([](const std::filesystem::path& root, const std::string& encoder, const std::vector<std::string>& splits,
-                       int crop_size, double padding, int points, int min_pixels, bool full_masks, bool need_keypoints,
-                       const std::string& fruxel_target, double flip, std::array<double, 2> scale, double shift,
-                       std::array<double, 3> jitter, uint64_t seed) {
+                       int crop_size, double padding, int points, int min_pixels, bool full_masks, bool depth,
+                       bool need_keypoints, const std::string& fruxel_target, double flip, std::array<double, 2> scale,
+                       double shift, std::array<double, 3> jitter, uint64_t seed) {
              return BopTrainingDataset(MakeBopOptions(root, encoder, splits, crop_size, padding, points, min_pixels,
-                                                      full_masks, need_keypoints, fruxel_target, flip, scale, shift,
+                                                      full_masks, depth, need_keypoints, fruxel_target, flip, scale, shift,
                                                       jitter, seed));
            }),
            py::arg("root"), py::arg("encoder") = "pose", py::arg("splits") = std::vector<std::string>(),
            py::arg("crop_size") = 128, py::arg("padding") = 1.5, py::arg("points") = 1000, py::arg("min_pixels") = 1,
-           py::arg("full_masks") = false, py::arg("need_keypoints") = false, py::arg("fruxel_target") = "occupancy",
+           py::arg("full_masks") = false, py::arg("depth") = false, py::arg("need_keypoints") = false,
+           py::arg("fruxel_target") = "occupancy",
            py::arg("flip") = 0.0, py::arg("scale") = std::array<double, 2>{{1, 1}}, py::arg("shift") = 0.0,
            py::arg("jitter") = std::array<double, 3>{{0, 0, 0}}, py::arg("seed") = 0)
       .def("__len__", &BopTrainingDataset::size)
