@@ -20,14 +20,11 @@ int RunValidateCommand(const ValidateOptions& o, bool quiet, int max_listed) {
   }
   ProgressBar progress("validate", quiet);
   const ValidationReport r = RunValidate(o, progress);
-  std::printf("%s: %s dataset (detected from %s), %s; %d of %d frame(s) checked\n", r.path.c_str(), r.kind.c_str(),
-              r.detection.c_str(), r.splits.empty() ? "no splits" : ("splits " + [&] {
-                std::string s;
-                for (const std::string& x : r.splits) s += (s.empty() ? "" : ", ") + x;
-                return s;
-              }()).c_str(),
-              r.frames_checked, r.frames_total);
-  std::printf("exact mode %s (%s)\n", r.exact ? "on" : "off", r.exact_because.c_str());
+  std::string splits;
+  for (const std::string& x : r.splits) splits += (splits.empty() ? ", splits " : ", ") + x;
+  std::printf("%s: %s dataset (detected from %s)%s; %d of %d %s(s) checked\n", r.path.c_str(), r.kind.c_str(),
+              r.detection.c_str(), splits.c_str(), r.frames_checked, r.frames_total, r.unit.c_str());
+  if (!r.exact_because.empty()) std::printf("exact mode %s (%s)\n", r.exact ? "on" : "off", r.exact_because.c_str());
   std::printf("%s", SummaryTable(r).c_str());
   int listed = 0;
   for (const Finding& f : r.sink.findings()) {
@@ -60,8 +57,19 @@ void AddValidateCommand(CLI::App& app, int& exit_code) {
       "  gtforge validate out/demo -o out/demo_report    # + report.json and report.html\n"
       "  gtforge validate out/demo --max-frames 20 --every 5   # a quick pass\n"
       "  gtforge validate out/demo --fix                 # rewrite scene_gt_info / models_info / test targets\n"
-      "Kinds: bop (BOP19+ scene-wise) is checked; sixd, scannet-votenet, scannet-mmdet3d, posed-images and fruxel\n"
-      "are detected but not checked yet (exit 1, saying so).\n"
+      "  gtforge validate out/scannet_export             # ScanNet npy export (VoteNet, mmdet3d or --layout both)\n"
+      "  gtforge validate out/posed_images               # scannet images / mmdet3d posed_images\n"
+      "  gtforge validate out/demo --kind fruxel         # the fruxel volumes of a BOP dataset\n"
+      "Kinds (detected from the folder, said on the first line; --kind to name one):\n"
+      "  bop, sixd        layout, schema, ids, R, K, depth_scale, images, masks, models_info, scene_gt_info (SIXD:\n"
+      "                   gt.yml obj_bb), test targets, and the re-render below\n"
+      "  scannet-votenet, scannet-mmdet3d   dtypes and shapes of every .npy, counts, values, nyu40 labels of the 18\n"
+      "                   classes, axis_align_matrix a rotation about z, every box row recomputed from _vert +\n"
+      "                   _ins_label + _sem_label (a box larger than its points is a warning: --max-points exports)\n"
+      "  posed-images     intrinsics, every pose a finite rigid 4x4, images decoded (one size per scene), depth PNGs,\n"
+      "                   index.json against the files\n"
+      "  fruxel           scene_fruxel.json, shapes and dtypes, label values, the silhouette against the masks and\n"
+      "                   the front slice against the depth (within one slice); or the Z-GAN layout\n"
       "Pose checks: each GT object is re-rendered at its pose with gtforge's Embree renderer (pixel centres at integer\n"
       "(u, v), OpenCV); per GT: the share of mask_visib pixels whose stored depth is within --depth-tolerance of the\n"
       "render, the median offset (--depth-bias), and the IoU of stored mask / mask_visib with the render (--min-iou).\n"

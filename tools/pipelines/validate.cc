@@ -7,6 +7,7 @@
 #include "formats/output_folder.h"
 #include "tools/pipelines/validate_bop.h"
 #include "tools/pipelines/validate_html.h"
+#include "tools/pipelines/validate_kinds.h"
 #include "tools/pipelines/usage_error.h"
 
 namespace gtforge {
@@ -37,6 +38,15 @@ std::optional<fs::path> FindEntry(const fs::path& dir, int depth, Match&& match)
   return std::nullopt;
 }
 
+// report.json and report.html in options.report_dir (when set), through the output policy.
+void WriteReportFiles(const ValidateOptions& o, const ValidationReport& report, const BopReportPictures& pictures) {
+  if (o.report_dir.empty()) return;
+  StagedFolder out(o.report_dir, {o.overwrite});
+  WriteFileAtomic(out.path() / "report.json", ReportJson(report).dump(2) + "\n");
+  WriteFileAtomic(out.path() / "report.html", ValidationReportHtml(report, pictures));
+  out.Commit();
+}
+
 bool EndsWith(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
@@ -47,17 +57,24 @@ DetectedKind DetectDatasetKind(const fs::path& dataset) {
   if (!fs::is_directory(dataset)) throw std::runtime_error(dataset.string() + ": not a folder");
   auto rel = [&](const fs::path& p) { return p.lexically_relative(dataset).generic_string(); };
   auto named = [](const std::string& name) { return [name](const fs::path& p) { return p.filename() == name; }; };
-  if (auto gt = FindEntry(dataset, 2, named("scene_gt.json")))
-    return {"bop", (fs::exists(dataset / "camera.json") ? "camera.json and " : "") + rel(*gt)};
+  auto ends = [](const char* tail) { return [tail](const fs::path& p) { return EndsWith(p.filename().string(), tail); }; };
+  if (auto gt = FindEntry(dataset, 2, named("scene_gt.json"))) {
+    std::string because = (fs::exists(dataset / "camera.json") ? "camera.json and " : "") + rel(*gt);
+    if (auto f = FindEntry(dataset, 2, named("scene_fruxel.json")))
+      because += "; it also holds fruxel volumes (" + rel(*f) + "): check them with --kind fruxel";
+    return {"bop", because};
+  }
   if (fs::exists(dataset / "camera.json")) return {"bop", "camera.json"};
   if (auto gt = FindEntry(dataset, 2, named("gt.yml"))) return {"sixd", rel(*gt)};
   if (fs::exists(dataset / "camera.yml")) return {"sixd", "camera.yml"};
-  if (auto m = FindEntry(dataset, 0, [](const fs::path& p) { return EndsWith(p.filename().string(), "_axis_align_matrix.npy"); }))
-    return {"scannet-mmdet3d", rel(*m)};
-  if (auto v = FindEntry(dataset, 0, [](const fs::path& p) { return EndsWith(p.filename().string(), "_vert.npy"); }))
-    return {"scannet-votenet", rel(*v)};
-  if (auto i = FindEntry(dataset, 2, named("intrinsic.txt"))) return {"posed-images", rel(*i)};
-  if (fs::is_directory(dataset / "FruxelModels")) return {"fruxel", "FruxelModels/"};
+  if (fs::is_directory(dataset / "votenet") && fs::is_directory(dataset / "mmdet3d"))
+    if (auto m = FindEntry(dataset / "mmdet3d", 0, ends("_axis_align_matrix.npy")))
+      return {"scannet-mmdet3d", "mmdet3d/" + m->filename().string() + " beside votenet/"};
+  if (auto m = FindEntry(dataset, 0, ends("_axis_align_matrix.npy"))) return {"scannet-mmdet3d", rel(*m)};
+  if (auto v = FindEntry(dataset, 0, ends("_vert.npy"))) return {"scannet-votenet", rel(*v)};
+  if (auto i = FindEntry(dataset, 1, named("index.json"))) return {"posed-images", rel(*i) + " (gtforge scannet images)"};
+  if (auto i = FindEntry(dataset, 2, named("intrinsic.txt"))) return {"posed-images", rel(*i) + " (mmdet3d posed_images)"};
+  if (fs::is_directory(dataset / "FruxelModels")) return {"fruxel", "FruxelModels/ (Z-GAN layout)"};
   if (auto f = FindEntry(dataset, 3, named("scene_fruxel.json"))) return {"fruxel", rel(*f)};
   throw std::runtime_error(dataset.string() +
                            ": not a dataset gtforge knows (no scene_gt.json, camera.json, gt.yml, *_vert.npy, "
@@ -86,15 +103,26 @@ ValidationReport RunValidate(const ValidateOptions& o, ProgressReporter& progres
   if (!o.report_dir.empty()) CheckFolderWritable(o.report_dir, o.overwrite);
   DetectedKind kind{o.kind, "--kind " + o.kind};
   if (o.kind == "auto") kind = DetectDatasetKind(o.dataset);
-  if (kind.kind != "bop")
-    throw std::runtime_error(o.dataset.string() + ": detected " + kind.kind + " (" + kind.because +
-                             "); gtforge validate checks only bop datasets so far (issue 10: " + kind.kind +
-                             " is not implemented yet)");
+  if (kind.kind != "bop" && kind.kind != "sixd") {
+    if (!fs::is_directory(o.dataset)) throw std::runtime_error(o.dataset.string() + ": not a folder");
+    ValidationReport report = kind.kind == "posed-images" ? RunValidatePosedImages(o, progress)
+                              : kind.kind == "fruxel"     ? RunValidateFruxel(o, progress)
+                                                          : RunValidateScannet(o, kind.kind, progress);
+    report.path = o.dataset.string();
+    report.detection = kind.because + (report.detection.empty() ? "" : "; " + report.detection);
+    report.settings = {{"every", o.every}, {"max_frames", o.max_frames}};
+    WriteReportFiles(o, report, {});
+    return report;
+  }
+  if (o.fix && kind.kind == "sixd")
+    throw UsageError("--fix: SIXD datasets have no derivable file gtforge rewrites (only BOP's scene_gt_info, "
+                     "models_info and test targets)");
   ValidateOptions resolved = o;
   resolved.exact = o.exact_mode == "on" || (o.exact_mode == "auto" && fs::exists(o.dataset / kManifestName));
   if (resolved.exact) resolved.min_mask_iou = std::max(o.min_mask_iou, o.exact_min_iou);
   BopReportPictures pictures;
-  ValidationReport report = RunValidateBop(resolved, progress, o.report_dir.empty() ? nullptr : &pictures);
+  ValidationReport report = RunValidateBop(resolved, kind.kind == "sixd" ? DatasetLayout::kSixd : DatasetLayout::kBop,
+                                           progress, o.report_dir.empty() ? nullptr : &pictures);
   report.path = o.dataset.string();
   report.detection = kind.because;
   report.exact = resolved.exact;
@@ -106,12 +134,7 @@ ValidationReport RunValidate(const ValidateOptions& o, ProgressReporter& progres
                      {"min_depth_share", o.min_depth_share}, {"min_iou", resolved.min_mask_iou},
                      {"exact", resolved.exact}, {"exact_depth_residual_mm", o.exact_depth_residual_mm},
                      {"every", o.every}, {"max_frames", o.max_frames}, {"fix", o.fix}};
-  if (!o.report_dir.empty()) {
-    StagedFolder out(o.report_dir, {o.overwrite});
-    WriteFileAtomic(out.path() / "report.json", ReportJson(report).dump(2) + "\n");
-    WriteFileAtomic(out.path() / "report.html", ValidationReportHtml(report, pictures));
-    out.Commit();
-  }
+  WriteReportFiles(o, report, pictures);
   return report;
 }
 

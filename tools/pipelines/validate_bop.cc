@@ -57,7 +57,7 @@ std::vector<TestTarget> ExpectedTargets(const BopOnDisk& d, const GtInfoByFrame&
 }
 
 void CheckTestTargets(const BopOnDisk& d, const GtInfoByFrame& recomputed, FindingSink& sink) {
-  const std::string file = RelPath(d, DatasetPaths(d.root, DatasetLayout::kBop).TestTargetsPath());
+  const std::string file = RelPath(d, DatasetPaths(d.root, d.layout).TestTargetsPath());
   if (!d.has_test_targets_file) {
     sink.Items("test_targets");
     sink.Add(MakeFinding("test_targets", file, "missing (BOP19 test sets list their targets there)", Severity::kWarning));
@@ -127,7 +127,7 @@ bool HasErrorsOn(const ValidationReport& report, const std::string& rel, const s
 
 void Fix(const BopOnDisk& d, const BopModels& models, const GtInfoByFrame& recomputed, ValidationReport& report,
          ProgressReporter& progress) {
-  const DatasetPaths paths(d.root, DatasetLayout::kBop);
+  const DatasetPaths paths(d.root, d.layout);
   for (size_t i = 0; i < d.scenes.size(); ++i) {
     const BopSceneOnDisk& s = d.scenes[i];
     const fs::path path = paths.SceneGtInfoPath(s.dir);
@@ -178,10 +178,11 @@ void Fix(const BopOnDisk& d, const BopModels& models, const GtInfoByFrame& recom
 
 }  // namespace
 
-ValidationReport RunValidateBop(const ValidateOptions& o, ProgressReporter& progress, BopReportPictures* pictures) {
+ValidationReport RunValidateBop(const ValidateOptions& o, DatasetLayout layout, ProgressReporter& progress,
+                                BopReportPictures* pictures) {
   ValidationReport report;
-  report.kind = "bop";
-  const BopOnDisk d = ReadBopAnnotations(o.dataset, report.sink);
+  report.kind = layout == DatasetLayout::kSixd ? "sixd" : "bop";
+  const BopOnDisk d = ReadBopAnnotations(o.dataset, layout, report.sink);
   report.splits = d.splits;
   const BopModels models = CheckBopModels(d, report.sink, o.threads);
   std::vector<BopFrameRef> all;
@@ -207,7 +208,7 @@ ValidationReport RunValidateBop(const ValidateOptions& o, ProgressReporter& prog
     if (outcomes[i].badness > 0) worst.push_back({-outcomes[i].badness, i});
     report.sink.Merge(std::move(outcomes[i].sink));
   }
-  CheckTestTargets(d, recomputed, report.sink);
+  if (layout == DatasetLayout::kBop) CheckTestTargets(d, recomputed, report.sink);
   if (o.fix) Fix(d, models, recomputed, report, progress);
   if (pictures) {
     std::stable_sort(worst.begin(), worst.end());

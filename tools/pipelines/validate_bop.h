@@ -5,6 +5,7 @@
 // validate_bop_frames.cc). test_targets and --fix are in validate_bop.cc.
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -30,10 +31,12 @@ struct BopSceneOnDisk {
   bool gt_readable = false;
   std::map<int, std::string> rgb_ext;           // im_id -> "png" / "jpg" of the rgb file found
   bool has_depth = false, has_masks = false;    // depth/, mask/ + mask_visib/ folders exist
+  std::map<int, std::vector<std::array<int, 4>>> obj_bb;  // SIXD gt.yml's obj_bb, same order as gt
 };
 
 struct BopOnDisk {
   std::filesystem::path root;
+  DatasetLayout layout = DatasetLayout::kBop;   // kSixd: SIXD 2017 (YAML, no gt_info, no test targets)
   std::optional<BopCamera> camera;              // camera.json when readable
   std::optional<std::map<int, ModelInfo>> models_info;
   std::map<int, std::filesystem::path> model_files;  // obj_id -> models/obj_*.ply
@@ -45,12 +48,10 @@ struct BopOnDisk {
 
 // The dataset's path of `p`, relative to root, for findings.
 std::string RelPath(const BopOnDisk& d, const std::filesystem::path& p);
-Finding MakeFinding(const std::string& check, const std::string& file, const std::string& message,
-                    Severity severity = Severity::kError);
 
 // Reads every annotation file it can, recording layout / schema / ids / rotation / intrinsics /
-// depth_scale findings. Throws std::runtime_error only when `root` is not a BOP dataset at all.
-BopOnDisk ReadBopAnnotations(const std::filesystem::path& root, FindingSink& sink);
+// depth_scale findings. Throws std::runtime_error only when `root` is not a folder at all.
+BopOnDisk ReadBopAnnotations(const std::filesystem::path& root, DatasetLayout layout, FindingSink& sink);
 
 // Ids across the scene's files (validate_bop_ids.cc); sets s.rgb_ext, has_depth, has_masks.
 // `known_objects`: obj_ids with a model file and a models_info entry.
@@ -97,7 +98,10 @@ struct BopFramePicture {
 };
 using BopReportPictures = std::vector<BopFramePicture>;
 
-// The BOP pass; fills `pictures` (when given) with the worst frames, at most options.html_frames.
-ValidationReport RunValidateBop(const ValidateOptions& options, ProgressReporter& progress, BopReportPictures* pictures);
+// The BOP (or SIXD 2017) pass; fills `pictures` (when given) with the worst frames, at most
+// options.html_frames. SIXD: gt.yml's obj_bb is compared with the recomputed bbox_obj (the
+// gt_info check); there are no test targets.
+ValidationReport RunValidateBop(const ValidateOptions& options, DatasetLayout layout, ProgressReporter& progress,
+                                BopReportPictures* pictures);
 
 }  // namespace gtforge

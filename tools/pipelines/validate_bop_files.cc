@@ -8,7 +8,9 @@
 
 #include "formats/bop_io.h"
 #include "formats/dataset_paths.h"
+#include "formats/atomic_file.h"
 #include "formats/json_reader.h"
+#include "formats/sixd_io.h"
 #include "libdata/bop_checks.h"
 #include "tools/pipelines/validate_bop.h"
 
@@ -19,15 +21,6 @@ using nlohmann::json;
 
 std::string RelPath(const BopOnDisk& d, const fs::path& p) { return p.lexically_relative(d.root).generic_string(); }
 
-Finding MakeFinding(const std::string& check, const std::string& file, const std::string& message, Severity severity) {
-  Finding f;
-  f.check = check;
-  f.file = file;
-  f.message = message;
-  f.severity = severity;
-  return f;
-}
-
 namespace {
 
 const std::vector<std::string> kCameraKeys = {"cx", "cy", "depth_scale", "fx", "fy", "height", "width"};
@@ -37,6 +30,11 @@ const std::vector<std::string> kGtInfoKeys = {"bbox_obj",       "bbox_visib",   
                                               "px_count_valid", "px_count_visib", "visib_fract"};
 const std::vector<std::string> kModelsInfoKeys = {"diameter", "min_x", "min_y", "min_z", "size_x", "size_y",
                                                   "size_z", "symmetries_continuous", "symmetries_discrete"};
+// SIXD 2017 (sixd_toolkit's files): info.yml may carry view_level, gt.yml carries obj_bb.
+const std::vector<std::string> kSixdInfoKeys = {"cam_K", "cam_R_w2c", "cam_t_w2c", "depth_scale", "view_level"};
+const std::vector<std::string> kSixdGtKeys = {"cam_R_m2c", "cam_t_m2c", "obj_bb", "obj_id"};
+const std::vector<std::string> kSixdModelsInfoKeys = {"diameter", "min_x",  "min_y", "min_z",
+                                                      "size_x",   "size_y", "size_z"};
 const std::vector<std::string> kTestTargetKeys = {"im_id", "inst_count", "obj_id", "scene_id"};
 
 std::vector<fs::path> SortedDirs(const fs::path& dir) {
@@ -81,11 +79,12 @@ void WarnUnknownKeys(const json& doc, Shape shape, const std::vector<std::string
   }
 }
 
-// Parses a JSON file for the unknown-key scan; a syntax error or a duplicate key is a schema
-// finding (and nullopt).
+// Parses a JSON (or SIXD YAML) file for the unknown-key scan; a syntax error or a duplicate key
+// is a schema finding (and nullopt).
 std::optional<json> ParseForSchema(const BopOnDisk& d, const fs::path& path, FindingSink& sink) {
   sink.Items("schema");
   try {
+    if (path.extension() == ".yml") return ParseSixdYaml(ReadFileBytes(path), path.string());
     return ParseJsonFile(path);
   } catch (const std::exception& e) {
     sink.Add(MakeFinding("schema", RelPath(d, path), e.what()));
@@ -134,7 +133,7 @@ void ReadSceneCameraFile(const BopOnDisk& d, BopSceneOnDisk& s, const fs::path& 
   const std::optional<json> doc = ParseForSchema(d, path, sink);
   if (!doc) return;
   const std::string file = RelPath(d, path);
-  WarnUnknownKeys(*doc, Shape::kPerId, kSceneCameraKeys, file, sink);
+  WarnUnknownKeys(*doc, Shape::kPerId, d.layout == DatasetLayout::kSixd ? kSixdInfoKeys : kSceneCameraKeys, file, sink);
   const JsonRef root(*doc, path.string());
   ReadOrReport(d, path, sink, [&] { root.ExpectObject(); });
   if (!doc->is_object()) return;
@@ -159,18 +158,27 @@ void ReadSceneCameraFile(const BopOnDisk& d, BopSceneOnDisk& s, const fs::path& 
 }
 
 void ReadScene(const BopOnDisk& d, BopSceneOnDisk& s, FindingSink& sink) {
-  const DatasetPaths paths(d.root, DatasetLayout::kBop);
+  const DatasetPaths paths(d.root, d.layout);
+  const bool sixd = d.layout == DatasetLayout::kSixd;
   const fs::path cam_path = paths.SceneCameraPath(s.dir), gt_path = paths.SceneGtPath(s.dir),
                  info_path = paths.SceneGtInfoPath(s.dir);
-  sink.Items("layout", 3);
+  sink.Items("layout", sixd ? 2 : 3);
   for (const fs::path& p : {cam_path, info_path})
-    if (!fs::exists(p)) sink.Add(MakeFinding("layout", RelPath(d, p), "missing"));
+    if (!p.empty() && !fs::exists(p)) sink.Add(MakeFinding("layout", RelPath(d, p), "missing"));
   if (fs::exists(cam_path)) ReadSceneCameraFile(d, s, cam_path, sink);
   if (auto doc = ParseForSchema(d, gt_path, sink)) {
-    WarnUnknownKeys(*doc, Shape::kPerIdList, kSceneGtKeys, RelPath(d, gt_path), sink);
-    s.gt_readable = ReadOrReport(d, gt_path, sink, [&] { s.gt = ReadSceneGt(gt_path); });
+    WarnUnknownKeys(*doc, Shape::kPerIdList, sixd ? kSixdGtKeys : kSceneGtKeys, RelPath(d, gt_path), sink);
+    s.gt_readable = ReadOrReport(d, gt_path, sink, [&] {
+      if (!sixd) {
+        s.gt = ReadSceneGt(gt_path);
+        return;
+      }
+      SixdGt g = ReadSixdGt(gt_path);
+      s.gt = std::move(g.poses);
+      s.obj_bb = std::move(g.obj_bb);
+    });
   }
-  if (fs::exists(info_path)) {
+  if (!info_path.empty() && fs::exists(info_path)) {
     if (auto doc = ParseForSchema(d, info_path, sink)) {
       WarnUnknownKeys(*doc, Shape::kPerIdList, kGtInfoKeys, RelPath(d, info_path), sink);
       std::map<int, std::vector<GtInfo>> info;
@@ -200,23 +208,28 @@ std::map<int, fs::path> ModelFiles(const fs::path& dir) {
 
 }  // namespace
 
-BopOnDisk ReadBopAnnotations(const fs::path& root, FindingSink& sink) {
+BopOnDisk ReadBopAnnotations(const fs::path& root, DatasetLayout layout, FindingSink& sink) {
   if (!fs::is_directory(root)) throw std::runtime_error(root.string() + ": not a folder");
   BopOnDisk d;
   d.root = root;
-  const DatasetPaths paths(root, DatasetLayout::kBop);
+  d.layout = layout;
+  const bool sixd = layout == DatasetLayout::kSixd;
+  const DatasetPaths paths(root, layout);
   sink.Items("layout", 3);
-  // camera.json
+  // camera.json / camera.yml
+  const std::string camera_file = RelPath(d, paths.CameraPath());
   if (!fs::exists(paths.CameraPath())) {
-    sink.Add(MakeFinding("layout", "camera.json", "missing"));
+    sink.Add(MakeFinding("layout", camera_file, "missing"));
   } else if (auto doc = ParseForSchema(d, paths.CameraPath(), sink)) {
-    WarnUnknownKeys(*doc, Shape::kObject, kCameraKeys, "camera.json", sink);
-    ReadOrReport(d, paths.CameraPath(), sink, [&] { d.camera = ReadBopCamera(paths.CameraPath()); });
+    WarnUnknownKeys(*doc, Shape::kObject, kCameraKeys, camera_file, sink);
+    ReadOrReport(d, paths.CameraPath(), sink, [&] {
+      d.camera = sixd ? ReadSixdCamera(paths.CameraPath()) : ReadBopCamera(paths.CameraPath());
+    });
     if (d.camera) {
-      CheckIntrinsics(d.camera->camera.K(), d.camera->camera.width, d.camera->camera.height, "camera.json", -1, -1, sink);
+      CheckIntrinsics(d.camera->camera.K(), d.camera->camera.width, d.camera->camera.height, camera_file, -1, -1, sink);
       sink.Items("depth_scale");
       if (!doc->contains("depth_scale"))
-        sink.Add(MakeFinding("depth_scale", "camera.json", "no depth_scale (optional in bop_toolkit, expected by most loaders)",
+        sink.Add(MakeFinding("depth_scale", camera_file, "no depth_scale (optional in bop_toolkit, expected by most loaders)",
                              Severity::kWarning));
     }
   }
@@ -226,13 +239,16 @@ BopOnDisk ReadBopAnnotations(const fs::path& root, FindingSink& sink) {
   if (!fs::exists(paths.ModelsInfoPath())) {
     sink.Add(MakeFinding("layout", RelPath(d, paths.ModelsInfoPath()), "missing"));
   } else if (auto doc = ParseForSchema(d, paths.ModelsInfoPath(), sink)) {
-    WarnUnknownKeys(*doc, Shape::kPerId, kModelsInfoKeys, RelPath(d, paths.ModelsInfoPath()), sink);
+    WarnUnknownKeys(*doc, Shape::kPerId, sixd ? kSixdModelsInfoKeys : kModelsInfoKeys, RelPath(d, paths.ModelsInfoPath()),
+                    sink);
     std::map<int, ModelInfo> info;
-    if (ReadOrReport(d, paths.ModelsInfoPath(), sink, [&] { info = ReadModelsInfo(paths.ModelsInfoPath()); }))
+    if (ReadOrReport(d, paths.ModelsInfoPath(), sink, [&] {
+          info = sixd ? ReadSixdModelsInfo(paths.ModelsInfoPath()) : ReadModelsInfo(paths.ModelsInfoPath());
+        }))
       d.models_info = std::move(info);
   }
   // test targets
-  d.has_test_targets_file = fs::exists(paths.TestTargetsPath());
+  d.has_test_targets_file = !sixd && fs::exists(paths.TestTargetsPath());
   if (d.has_test_targets_file) {
     if (auto doc = ParseForSchema(d, paths.TestTargetsPath(), sink)) {
       WarnUnknownKeys(*doc, Shape::kList, kTestTargetKeys, RelPath(d, paths.TestTargetsPath()), sink);
@@ -262,7 +278,8 @@ BopOnDisk ReadBopAnnotations(const fs::path& root, FindingSink& sink) {
     }
     if (any) d.splits.push_back(split.filename().string());
   }
-  if (d.scenes.empty()) sink.Add(MakeFinding("layout", "", "no {split}/{scene_id}/scene_gt.json"));
+  if (d.scenes.empty())
+    sink.Add(MakeFinding("layout", "", sixd ? "no {split}/{scene_id}/gt.yml" : "no {split}/{scene_id}/scene_gt.json"));
   std::set<int> known;
   for (const auto& [obj_id, path] : d.model_files)
     if (!d.models_info || d.models_info->count(obj_id)) known.insert(obj_id);

@@ -8,12 +8,11 @@
 
 #include "annotate/gt_info.h"
 #include "annotate/render_comparison.h"
-#include "formats/atomic_file.h"
 #include "formats/dataset_paths.h"
-#include "formats/image_check.h"
 #include "formats/image_io.h"
 #include "libdata/bop_checks.h"
 #include "tools/pipelines/validate_bop.h"
+#include "tools/pipelines/validate_kinds.h"
 
 namespace gtforge {
 
@@ -51,19 +50,9 @@ struct FrameContext {
 // The file's bytes when it is a complete PNG / JPEG, else an images/masks finding and nullopt.
 std::optional<std::string> CompleteImageBytes(const FrameContext& c, const std::string& check, const fs::path& path,
                                               int gt) {
-  std::string bytes;
-  try {
-    bytes = ReadFileBytes(path);
-  } catch (const std::exception& e) {
-    c.sink.Add(c.Make(check, path, e.what(), gt));
-    return std::nullopt;
-  }
-  const bool jpg = path.extension() == ".jpg";
-  const std::string problem = jpg ? JpegStructureProblem(bytes) : PngStructureProblem(bytes);
-  if (!problem.empty()) {
-    c.sink.Add(c.Make(check, path, std::string(jpg ? "JPEG" : "PNG") + " " + problem, gt));
-    return std::nullopt;
-  }
+  FindingSink one;
+  std::optional<std::string> bytes = CompleteImageFile(path, RelPath(c.d, path), check, one);
+  for (const Finding& f : one.findings()) c.sink.Add(c.Make(check, path, f.message, gt));
   return bytes;
 }
 
@@ -77,7 +66,7 @@ bool CheckSize(const FrameContext& c, const std::string& check, const fs::path& 
 std::optional<Image8> ReadRgb(const FrameContext& c, int W, int H) {
   auto ext = c.s.rgb_ext.find(c.im_id);
   if (ext == c.s.rgb_ext.end()) return std::nullopt;  // reported by the ids check
-  const fs::path path = DatasetPaths(c.d.root, DatasetLayout::kBop).RgbPath(c.s.dir, c.im_id, ext->second);
+  const fs::path path = DatasetPaths(c.d.root, c.d.layout).RgbPath(c.s.dir, c.im_id, ext->second);
   c.sink.Items("images");
   if (!CompleteImageBytes(c, "images", path, -1)) return std::nullopt;
   try {
@@ -94,7 +83,7 @@ std::optional<Image8> ReadRgb(const FrameContext& c, int W, int H) {
 
 // Stored depth in metres (value * depth_scale mm), or nullopt.
 std::optional<ImageF> ReadDepth(const FrameContext& c, int W, int H, double depth_scale) {
-  const fs::path path = DatasetPaths(c.d.root, DatasetLayout::kBop).DepthPath(c.s.dir, c.im_id);
+  const fs::path path = DatasetPaths(c.d.root, c.d.layout).DepthPath(c.s.dir, c.im_id);
   if (!c.s.has_depth || !fs::exists(path)) return std::nullopt;
   c.sink.Items("images");
   if (!CompleteImageBytes(c, "images", path, -1)) return std::nullopt;
@@ -141,7 +130,7 @@ std::optional<Image8> ReadMask(const FrameContext& c, const fs::path& path, int 
 
 void CheckMaskRelations(const FrameContext& c, const std::vector<std::optional<Image8>>& mask,
                         const std::vector<std::optional<Image8>>& visib) {
-  const DatasetPaths paths(c.d.root, DatasetLayout::kBop);
+  const DatasetPaths paths(c.d.root, c.d.layout);
   for (size_t g = 0; g < mask.size(); ++g) {
     if (!mask[g] || !visib[g]) continue;
     c.sink.Items("masks");
@@ -206,7 +195,7 @@ void ComparePose(const FrameContext& c, const BopModels& models, const std::vect
                  const AnnotationRender& render, const PinholeCamera& camera, int g, const Image8& mask,
                  const Image8& visib, const std::optional<ImageF>& depth, double depth_scale_mm,
                  const ValidateOptions& o, double& badness) {
-  const DatasetPaths paths(c.d.root, DatasetLayout::kBop);
+  const DatasetPaths paths(c.d.root, c.d.layout);
   const ImageF no_depth(camera.width, camera.height, 1, 0.f);
   const double tol = o.depth_tolerance_mm / 1000.0;
   const GtRenderComparison r = CompareWithRender(render, g, mask, visib, depth ? *depth : no_depth, tol);
@@ -294,9 +283,20 @@ void CompareGtInfo(const FrameContext& c, int g, const GtInfo& stored, const GtI
   if (diff.contains("px_count_all") || diff.contains("bbox_obj"))
     text += " (px_count_all and bbox_obj come from the re-render at the stored pose: where pose_mask fails too, the "
             "pose is wrong rather than scene_gt_info)";
-  Finding f = c.Make("gt_info", DatasetPaths(c.d.root, DatasetLayout::kBop).SceneGtInfoPath(c.s.dir),
+  Finding f = c.Make("gt_info", DatasetPaths(c.d.root, c.d.layout).SceneGtInfoPath(c.s.dir),
                      "\"" + std::to_string(c.im_id) + "\"[" + std::to_string(g) + "]: " + text, g);
   f.numbers = diff;
+  c.sink.Add(std::move(f));
+}
+
+// SIXD: gt.yml's obj_bb is bop_toolkit's bbox_obj (formats/sixd_io.h, WriteSixdGt).
+void CompareObjBb(const FrameContext& c, int g, const std::array<int, 4>& stored, const GtInfo& computed) {
+  c.sink.Items("gt_info");
+  const nlohmann::json s = stored, r = computed.bbox_obj;
+  if (s == r) return;
+  Finding f = c.Make("gt_info", DatasetPaths(c.d.root, c.d.layout).SceneGtPath(c.s.dir),
+                     Printf("%d[%d].obj_bb ", c.im_id, g) + s.dump() + " (recomputed " + r.dump() + ")", g);
+  f.numbers = {{"obj_bb", {{"stored", s}, {"recomputed", r}}}};
   c.sink.Add(std::move(f));
 }
 
@@ -313,7 +313,7 @@ FrameOutcome CheckBopFrame(const BopOnDisk& d, const BopModels& models, const Bo
   if (W <= 0 || H <= 0 || cam == s.camera.end()) return out;  // reported with camera.json / scene_camera.json
   const std::optional<Image8> rgb = ReadRgb(c, W, H);
   const std::optional<ImageF> depth = ReadDepth(c, W, H, cam->second.depth_scale);
-  const DatasetPaths paths(d.root, DatasetLayout::kBop);
+  const DatasetPaths paths(d.root, d.layout);
   std::vector<std::optional<Image8>> mask(gt.size()), visib(gt.size());
   if (s.has_masks) {
     for (size_t g = 0; g < gt.size(); ++g) {
@@ -344,6 +344,9 @@ FrameOutcome CheckBopFrame(const BopOnDisk& d, const BopModels& models, const Bo
     infos.push_back(ComputeGtInfo(on_disk, *visib[g], *depth));
   }
   if (infos.size() == gt.size()) {
+    auto bb = s.obj_bb.find(frame.im_id);
+    if (bb != s.obj_bb.end() && bb->second.size() == gt.size())
+      for (size_t g = 0; g < gt.size(); ++g) CompareObjBb(c, static_cast<int>(g), bb->second[g], infos[g]);
     if (s.gt_info) {
       auto stored = s.gt_info->find(frame.im_id);
       if (stored != s.gt_info->end() && stored->second.size() == gt.size())

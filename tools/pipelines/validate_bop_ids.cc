@@ -31,7 +31,7 @@ Finding IdFinding(const std::string& file, const BopSceneOnDisk& s, int im_id, c
 }  // namespace
 
 void CheckSceneIds(const BopOnDisk& d, BopSceneOnDisk& s, const std::set<int>& known_objects, FindingSink& sink) {
-  const DatasetPaths paths(d.root, DatasetLayout::kBop);
+  const DatasetPaths paths(d.root, d.layout);
   const std::string gt_file = RelPath(d, paths.SceneGtPath(s.dir)), cam_file = RelPath(d, paths.SceneCameraPath(s.dir));
   const std::string info_file = RelPath(d, paths.SceneGtInfoPath(s.dir));
   const std::set<std::string> rgb = FileNames(s.dir / "rgb"), depth = FileNames(s.dir / "depth"),

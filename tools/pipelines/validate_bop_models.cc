@@ -46,7 +46,7 @@ void CompareModelInfo(int obj_id, const ModelInfo& stored, const ModelInfo& comp
 
 BopModels CheckBopModels(const BopOnDisk& d, FindingSink& sink, int threads) {
   BopModels out;
-  const std::string info_file = RelPath(d, DatasetPaths(d.root, DatasetLayout::kBop).ModelsInfoPath());
+  const std::string info_file = RelPath(d, DatasetPaths(d.root, d.layout).ModelsInfoPath());
   std::vector<int> ids;
   for (const auto& [obj_id, path] : d.model_files) ids.push_back(obj_id);
   std::vector<std::optional<TriangleMesh>> meshes(ids.size());

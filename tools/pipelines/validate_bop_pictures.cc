@@ -58,7 +58,7 @@ FramePictures DrawBopFrame(const BopOnDisk& d, const BopModels& models, const Bo
                                                                d.camera->camera.height).empty())
     return out;
   const int W = d.camera->camera.width, H = d.camera->camera.height;
-  const DatasetPaths paths(d.root, DatasetLayout::kBop);
+  const DatasetPaths paths(d.root, d.layout);
   const std::vector<GtPose>& gt = s.gt.at(frame.im_id);
   std::vector<MeshInstance> objects;
   for (const GtPose& p : gt) {

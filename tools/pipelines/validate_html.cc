@@ -63,7 +63,7 @@ std::string ValidationReportHtml(const ValidationReport& r, const BopReportPictu
   const long long errors = r.sink.errors(), warnings = r.sink.warnings();
   h += "<h1>gtforge validate: <code>" + Escape(r.path) + "</code></h1><p>Kind <b>" + Escape(r.kind) + "</b> (" +
        Escape(r.detection) + "). " + std::to_string(r.frames_checked) + " of " + std::to_string(r.frames_total) +
-       " frames checked. <b>" + (errors ? std::to_string(errors) + " problem(s)" : std::string("clean")) + "</b>, " +
+       " " + Escape(r.unit) + "(s) checked. <b>" + (errors ? std::to_string(errors) + " problem(s)" : std::string("clean")) + "</b>, " +
        std::to_string(warnings) + " warning(s).</p>";
   if (!r.fixed_files.empty()) {
     h += "<p>--fix rewrote (old files kept as *.bak):";
@@ -72,7 +72,7 @@ std::string ValidationReportHtml(const ValidationReport& r, const BopReportPictu
   }
   h += "<h2>Summary</h2><table><tr><th>check</th><th>what</th><th>items</th><th>failures</th><th>warnings</th><th>worst "
        "case</th></tr>";
-  for (const CheckInfo& c : ValidationChecks()) {
+  for (const CheckInfo& c : ValidationChecks(r.kind)) {
     auto it = r.sink.tallies().find(c.name);
     const CheckTally t = it == r.sink.tallies().end() ? CheckTally() : it->second;
     const char* cls = t.failures ? "bad" : t.warnings ? "warn" : "ok";

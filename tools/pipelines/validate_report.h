@@ -14,7 +14,7 @@ namespace gtforge {
 enum class Severity { kError, kWarning };
 
 struct Finding {
-  std::string check;  // one of ValidationChecks()
+  std::string check;  // one of ValidationChecks(kind)
   Severity severity = Severity::kError;
   std::string file;   // relative to the dataset root
   int scene_id = -1, im_id = -1, gt_id = -1, obj_id = -1;  // -1 = not applicable
@@ -22,6 +22,9 @@ struct Finding {
   nlohmann::json numbers = nlohmann::json::object();       // the figures behind the message
   bool fixed = false;                                      // rewritten by --fix
 };
+
+Finding MakeFinding(const std::string& check, const std::string& file, const std::string& message,
+                    Severity severity = Severity::kError);
 
 // "scene 0 im 2 gt 1 (obj 3)": the ids of a finding that are set.
 std::string FindingIds(const Finding& f);
@@ -32,12 +35,13 @@ struct CheckTally {
   std::string worst_text;  // e.g. "IoU 0.912 at scene 0 im 2 gt 1"
 };
 
-// The checks in table order, with one-line descriptions.
+// The checks of a kind ("bop", "sixd", "scannet-votenet", ...) in table order, with one-line
+// descriptions; unknown kinds get BOP's table.
 struct CheckInfo {
   const char* name;
   const char* what;
 };
-const std::vector<CheckInfo>& ValidationChecks();
+const std::vector<CheckInfo>& ValidationChecks(const std::string& kind);
 
 class FindingSink {
  public:
@@ -59,9 +63,10 @@ class FindingSink {
 
 struct ValidationReport {
   std::string path;       // the dataset as given
-  std::string kind;       // "bop"
+  std::string kind;       // "bop", "sixd", "scannet-votenet", ... (ValidateKinds())
   std::string detection;  // why that kind: "camera.json, models/ and split folders with scene_gt.json"
   int frames_total = 0, frames_checked = 0;
+  std::string unit = "frame";  // what frames_* count: "frame", "scene" (ScanNet exports), "volume" (fruxel)
   std::vector<std::string> splits;
   FindingSink sink;
   bool exact = false;          // exact mode (validate.h)
