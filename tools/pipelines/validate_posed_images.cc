@@ -58,7 +58,7 @@ class SceneReader {
 
  private:
   std::string File(const std::string& name) const {
-    return (fs::path(s_.rel) / name).generic_string();
+    return name.empty() ? s_.rel : (fs::path(s_.rel) / name).generic_string();
   }
   void Add(const std::string& check, const std::string& name, const std::string& message, Severity sev = Severity::kError) {
     sink_.Add(MakeFinding(check, File(name), message, sev));
