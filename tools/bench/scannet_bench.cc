@@ -32,6 +32,7 @@
 #include "tools/pipelines/scannet_export.h"
 #include "tools/pipelines/scannet_images.h"
 #include "tools/pipelines/scannet_labels.h"
+#include "tools/pipelines/validate.h"
 
 namespace gtforge {
 namespace fs = std::filesystem;
@@ -95,7 +96,8 @@ void WriteMeshFiles(const fs::path& dir, int vertices, BenchScan& scan) {
 }
 
 // `distinct` JPEGs of 1296x968 (smooth shading, blocks, sensor-like noise) and 640x480 depths,
-// encoded once and reused for every frame; poses on a circle, every 100th (from 50) invalid.
+// encoded once and reused for every frame; poses on a circle looking inwards, every 100th (from 50)
+// invalid.
 void WriteSens(const fs::path& dir, int frames, int distinct, BenchScan& scan) {
   SensHeader& h = scan.header;
   h.sensor_name = "StructureSensor";
@@ -133,8 +135,9 @@ void WriteSens(const fs::path& dir, int frames, int distinct, BenchScan& scan) {
   for (int i = 0; i < frames; ++i) {
     SensFrame f;
     const double a = 2 * M_PI * i / frames;
-    f.camera_to_world = {float(std::cos(a)), 0, float(std::sin(a)), float(4 + 2 * std::cos(a)),
-                         float(std::sin(a)), 0, float(-std::cos(a)), float(3 + 2 * std::sin(a)),
+    // Looking at the room's centre (z forward), image y down = world -z: a rotation (det +1).
+    f.camera_to_world = {float(-std::sin(a)), 0, float(-std::cos(a)), float(4 + 2 * std::cos(a)),
+                         float(std::cos(a)),  0, float(-std::sin(a)), float(3 + 2 * std::sin(a)),
                          0, -1, 0, 1.5f, 0, 0, 0, 1};
     if (i % 100 == 50) {
       f.camera_to_world[0] = -std::numeric_limits<float>::infinity();
@@ -220,6 +223,18 @@ std::vector<int> ExportedFrames(const fs::path& scene_dir) {
   return v;
 }
 
+// `gtforge validate` of `folder` (every check, JPEGs fully decoded), against the pass that wrote it.
+void PrintValidate(const std::string& what, const fs::path& folder, int threads, int repeats, double wrote_s,
+                   const char* writer) {
+  ValidateOptions v;
+  v.dataset = folder;
+  v.threads = threads;
+  long long errors = 0;
+  const double s = MedianSeconds(repeats, [&] { errors = RunValidate(v).sink.errors(); });
+  std::printf("%-37s %7.3f s/scan | ratio validate / %s %.2f%s\n", what.c_str(), s, writer, s / wrote_s,
+              errors ? " (it found problems: a bug)" : "");
+}
+
 int BenchScannet(int vertices, int frames, int images, int threads, int repeats, const std::string& keep_scan) {
   const fs::path tmp = fs::temp_directory_path() / ("gtforge_bench_scannet_" + std::to_string(::getpid()));
   struct Cleanup {
@@ -264,6 +279,7 @@ int BenchScannet(int vertices, int frames, int images, int threads, int repeats,
     const double s = MedianFreshSeconds(repeats, out, [&] { RunScannetExport(o); });
     std::printf("scannet export --layout %-7s %8.3f s/scan | floor: read the 4 input files %8.4f s | ratio %6.1f\n",
                 layout, s, mesh_floor, s / mesh_floor);
+    PrintValidate(std::string("validate of that export"), out, threads, repeats, s, "export");
   }
 
   bool identical = true;
@@ -307,6 +323,7 @@ int BenchScannet(int vertices, int frames, int images, int threads, int repeats,
       std::printf("%-37s %7.3f s/scan (%4zu images, %5.2f ms each) | floor: %s | ratio %.1f to read, %.1f to copy\n",
                   what, s, chosen.size(), s / chosen.size() * 1e3, floor_text, s / (read_floor + decode),
                   s / (copy_floor + decode));
+      if (depth && n == images) PrintValidate("validate of those posed images", out, threads, repeats, s, "images");
     }
   }
   std::printf("exported image counts and JPEG bytes as stored: %s\n", identical ? "yes" : "NO");

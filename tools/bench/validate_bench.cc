@@ -1,6 +1,7 @@
 // gtforge bench validate: frames validated per second (every check, each GT re-rendered at its
 // pose) against the render pass that wrote the same frames (`render`: shading, masks, every file
 // written), in the same run, as a ratio. Goal: validating a frame costs <= 1.5x rendering it.
+// Then the fruxel volumes of those frames: validate --kind fruxel against the `fruxel` pass.
 #include <unistd.h>
 
 #include <cstdio>
@@ -14,6 +15,7 @@
 #include "tools/bench/bench_timing.h"
 #include "tools/bench/benches.h"
 #include "tools/pipelines/dataset_generator.h"
+#include "tools/pipelines/fruxel_dataset.h"
 #include "tools/pipelines/validate.h"
 
 namespace gtforge {
@@ -52,6 +54,18 @@ int BenchValidate(const std::string& spec_path, int threads, int repeats, int fr
               validate_s * 1e3 / frames);
   std::printf("ratio validate / render per frame:               %8.3f  (goal <= 1.5)\n", validate_s / render_s);
   if (findings != 0) std::printf("note: validate reported %lld finding(s) on the rendered dataset\n", findings);
+  // The fruxel volumes of the same frames (gtforge fruxel, defaults) against validate --kind fruxel.
+  FruxelDatasetOptions f;
+  f.dataset = g.output;
+  f.slicer.threads = threads;
+  f.overwrite = true;
+  v.kind = "fruxel";
+  const auto [fruxel_s, check_s] = MedianSecondsInterleaved(
+      repeats, [&] { RunFruxelDataset(f); }, [&] { findings = RunValidate(v).sink.errors(); });
+  std::printf("fruxel pass (%d slices, downsample %d):           %8.2f volumes/s\n", f.slices, f.downsample,
+              frames / fruxel_s);
+  std::printf("validate --kind fruxel (masks, depth compared):  %8.2f volumes/s  ratio validate / fruxel pass %.3f%s\n",
+              frames / check_s, check_s / fruxel_s, findings ? " (it found problems: a bug)" : "");
   return 0;
 }
 
