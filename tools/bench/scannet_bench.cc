@@ -223,8 +223,9 @@ std::vector<int> ExportedFrames(const fs::path& scene_dir) {
   return v;
 }
 
-// `gtforge validate` of `folder` (every check, JPEGs fully decoded), against the pass that wrote it.
-void PrintValidate(const std::string& what, const fs::path& folder, int threads, int repeats, double wrote_s,
+// `gtforge validate` of `folder` (every check, JPEGs fully decoded), against the pass that wrote it;
+// false when it found a problem (the bench's own data is then wrong).
+bool PrintValidate(const std::string& what, const fs::path& folder, int threads, int repeats, double wrote_s,
                    const char* writer) {
   ValidateOptions v;
   v.dataset = folder;
@@ -233,6 +234,7 @@ void PrintValidate(const std::string& what, const fs::path& folder, int threads,
   const double s = MedianSeconds(repeats, [&] { errors = RunValidate(v).sink.errors(); });
   std::printf("%-37s %7.3f s/scan | ratio validate / %s %.2f%s\n", what.c_str(), s, writer, s / wrote_s,
               errors ? " (it found problems: a bug)" : "");
+  return errors == 0;
 }
 
 int BenchScannet(int vertices, int frames, int images, int threads, int repeats, const std::string& keep_scan) {
@@ -264,6 +266,7 @@ int BenchScannet(int vertices, int frames, int images, int threads, int repeats,
               kScene, setup, vertices, mesh_bytes / 1e6, frames, scan.invalid, jpeg_kb, depth_kb,
               fs::file_size(sens) / 1e6, threads, repeats);
   const fs::path out = tmp / "out";
+  bool validated = true;  // every output passed gtforge validate
 
   // The floor for export: the scan's four files read sequentially.
   const double mesh_floor = MedianSeconds(repeats, [&] {
@@ -279,7 +282,7 @@ int BenchScannet(int vertices, int frames, int images, int threads, int repeats,
     const double s = MedianFreshSeconds(repeats, out, [&] { RunScannetExport(o); });
     std::printf("scannet export --layout %-7s %8.3f s/scan | floor: read the 4 input files %8.4f s | ratio %6.1f\n",
                 layout, s, mesh_floor, s / mesh_floor);
-    PrintValidate(std::string("validate of that export"), out, threads, repeats, s, "export");
+    validated &= PrintValidate("validate of that export", out, threads, repeats, s, "export");
   }
 
   bool identical = true;
@@ -323,11 +326,12 @@ int BenchScannet(int vertices, int frames, int images, int threads, int repeats,
       std::printf("%-37s %7.3f s/scan (%4zu images, %5.2f ms each) | floor: %s | ratio %.1f to read, %.1f to copy\n",
                   what, s, chosen.size(), s / chosen.size() * 1e3, floor_text, s / (read_floor + decode),
                   s / (copy_floor + decode));
-      if (depth && n == images) PrintValidate("validate of those posed images", out, threads, repeats, s, "images");
+      if (depth && n == images)
+        validated &= PrintValidate("validate of those posed images", out, threads, repeats, s, "images");
     }
   }
   std::printf("exported image counts and JPEG bytes as stored: %s\n", identical ? "yes" : "NO");
-  return identical ? 0 : 1;
+  return identical && validated ? 0 : 1;
 }
 
 }  // namespace

@@ -48,9 +48,9 @@ int RunValidateCommand(const ValidateOptions& o, bool quiet, int max_listed) {
 void AddValidateCommand(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand(
       "validate",
-      "Check a dataset on disk and say exactly what is wrong: files, schema, ids, rotations, intrinsics, images, "
-      "masks, models_info, scene_gt_info and test targets recomputed, and every GT object re-rendered at its pose "
-      "against the stored depth and masks.");
+      "Check a dataset on disk and say exactly what is wrong: BOP / SIXD (files, schema, ids, rotations, intrinsics, "
+      "images, masks, models_info, scene_gt_info and test targets recomputed, every GT object re-rendered at its pose "
+      "against the stored depth and masks), ScanNet npy exports, posed images and fruxel volumes.");
   cmd->footer(
       "Examples:\n"
       "  gtforge validate out/demo                       # full pass, summary table\n"

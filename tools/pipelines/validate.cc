@@ -103,6 +103,9 @@ ValidationReport RunValidate(const ValidateOptions& o, ProgressReporter& progres
   if (!o.report_dir.empty()) CheckFolderWritable(o.report_dir, o.overwrite);
   DetectedKind kind{o.kind, "--kind " + o.kind};
   if (o.kind == "auto") kind = DetectDatasetKind(o.dataset);
+  if (o.fix && kind.kind != "bop")
+    throw UsageError("--fix: only BOP datasets have derivable files gtforge rewrites (scene_gt_info, models_info, "
+                     "test targets); this is " + kind.kind + " (" + kind.because + ")");
   if (kind.kind != "bop" && kind.kind != "sixd") {
     if (!fs::is_directory(o.dataset)) throw std::runtime_error(o.dataset.string() + ": not a folder");
     ValidationReport report = kind.kind == "posed-images" ? RunValidatePosedImages(o, progress)
@@ -114,9 +117,6 @@ ValidationReport RunValidate(const ValidateOptions& o, ProgressReporter& progres
     WriteReportFiles(o, report, {});
     return report;
   }
-  if (o.fix && kind.kind == "sixd")
-    throw UsageError("--fix: SIXD datasets have no derivable file gtforge rewrites (only BOP's scene_gt_info, "
-                     "models_info and test targets)");
   ValidateOptions resolved = o;
   resolved.exact = o.exact_mode == "on" || (o.exact_mode == "auto" && fs::exists(o.dataset / kManifestName));
   if (resolved.exact) resolved.min_mask_iou = std::max(o.min_mask_iou, o.exact_min_iou);

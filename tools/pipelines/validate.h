@@ -1,8 +1,9 @@
 // `gtforge validate PATH`: checks a dataset on disk and says exactly what is wrong (issue 10).
 //
-// Kinds: detected from the folder (DetectDatasetKind) or given. Implemented: bop (BOP19+
-// scene-wise). Detected but not yet checked (RunValidate refuses them, saying so): sixd,
-// scannet-votenet, scannet-mmdet3d, posed-images, fruxel.
+// Kinds: detected from the folder (DetectDatasetKind) or given: bop (BOP19+ scene-wise) and sixd
+// (SIXD 2017, the same checks on its YAML files) below; scannet-votenet, scannet-mmdet3d,
+// posed-images and fruxel in validate_kinds.h. Each kind has its own table of checks
+// (ValidationChecks(kind)); one report format for all.
 //
 // BOP checks (the table of ValidationChecks() in validate_report.h): layout and schema (unknown
 // keys are warnings), ids across scene_gt / scene_gt_info / scene_camera / images / masks,
@@ -66,7 +67,9 @@ DetectedKind DetectDatasetKind(const std::filesystem::path& dataset);
 void CheckValidateOptions(const ValidateOptions& options);
 
 // Runs every check; throws std::runtime_error when the path is not a dataset of the kind at all
-// (exit 1), otherwise returns the report (problems are findings, exit 3).
+// (exit 1), otherwise returns the report (problems are findings, exit 3). Options that only BOP
+// uses (tolerances, exact mode, --fix, pictures) are ignored by the other kinds; --fix on any
+// other kind is a usage error.
 ValidationReport RunValidate(const ValidateOptions& options, ProgressReporter& progress = SilentProgress());
 
 }  // namespace gtforge
