@@ -331,6 +331,15 @@ TEST_F(ValidateRenderedKindsTest, FruxelSeededDefectsAreCaught) {
   EXPECT_TRUE(Has(r, "silhouette", "fruxel/000000.npy", "occupied outside every mask")) << All(r);
   EXPECT_TRUE(Has(r, "front_depth", "fruxel/000001.npy", "more than one slice")) << All(r);
   EXPECT_FALSE(Has(r, "silhouette", "fruxel/000001.npy")) << All(r);
+  ValidateOptions o;
+  o.dataset = d;
+  o.kind = "fruxel";
+  o.report_dir = *dir_ / "fruxel_report";
+  const ValidationReport pictured = RunValidate(o);
+  ASSERT_EQ(pictured.figures.size(), 2u);
+  EXPECT_EQ(pictured.figures[0].images.size(), 2u);  // the column map and the stored RGB
+  const std::string html = ReadFileBytes(*dir_ / "fruxel_report" / "report.html");
+  EXPECT_NE(html.find("fruxel columns"), std::string::npos);
   // Occupancy bytes where '<u2' instance labels are stated, and a missing volume.
   const NpyArray a = ReadNpy(Volume(d, 0));
   const std::vector<uint8_t> narrow(a.size(), 0);

@@ -156,11 +156,21 @@ struct Region {
   double dmin = INFINITY, dmax = 0;
 };
 
-void CheckVolume(const FruxelScene& s, const VolumeJob& job, FindingSink& sink) {
+// Column colours of the report's map (legend in kMapLegend).
+const uint8_t kAgreeEmpty[3] = {40, 40, 40}, kAgreeFull[3] = {60, 170, 60}, kLooseEmpty[3] = {90, 90, 90},
+              kLooseFull[3] = {30, 100, 30}, kShouldFill[3] = {230, 30, 30}, kShouldEmpty[3] = {40, 90, 240},
+              kLabelOff[3] = {230, 0, 230}, kDepthOff[3] = {250, 210, 0};
+const char* kMapLegend =
+    "Left: the volume's columns (scaled to the image): green occupied inside the masks, dark grey empty outside, dimmer "
+    "where the column is not clear-cut; red empty inside the masks, blue occupied outside every mask, magenta front "
+    "label not the visible GT's, yellow front slice more than one slice from the stored depth. Right: the stored RGB.";
+
+// Checks one volume; returns how many columns disagree (0 = clean). With `map`, draws the columns.
+long long CheckVolume(const FruxelScene& s, const VolumeJob& job, FindingSink& sink, Image8* map) {
   const std::string file = (fs::path(s.rel) / job.file.lexically_relative(s.dir)).generic_string();
   FruxelGrid g = s.grid;
   const auto cam = s.cameras.find(job.im_id);
-  if (cam == s.cameras.end()) return;  // ids
+  if (cam == s.cameras.end()) return 0;  // ids
   g.camera = PinholeCamera::FromK(cam->second.K, s.image_width, s.image_height);
   NpyArray a;
   try {
@@ -168,11 +178,11 @@ void CheckVolume(const FruxelScene& s, const VolumeJob& job, FindingSink& sink) 
   } catch (const std::exception& e) {
     sink.Items("dtype_shape");
     sink.Add(MakeFinding("dtype_shape", file, e.what()));
-    return;
+    return 0;
   }
   const auto labels = Labels(a, file, {static_cast<size_t>(g.height()), static_cast<size_t>(g.width()),
                                        static_cast<size_t>(g.slices)}, s.dtype, sink);
-  if (!labels) return;
+  if (!labels) return 0;
   FruxelVolume v{g, FruxelLabels::kOccupancy, *labels};
   const std::vector<GtPose>& gt = s.gt.at(job.im_id);
   std::set<int> allowed;
@@ -189,7 +199,7 @@ void CheckVolume(const FruxelScene& s, const VolumeJob& job, FindingSink& sink) 
                                                   (s.labels == "occupancy" ? " (expected 0/1)" : ""));
       f.im_id = job.im_id;
       sink.Add(std::move(f));
-      return;
+      return 0;
     }
   }
   // Masks and depth of the frame.
@@ -198,7 +208,7 @@ void CheckVolume(const FruxelScene& s, const VolumeJob& job, FindingSink& sink) 
   const std::optional<Image8> visib = MaskUnion(s, job.im_id, true, W, H, &owner);
   std::optional<Image8> full = MaskUnion(s, job.im_id, false, W, H, nullptr);
   if (!full) full = visib;
-  if (!full) return;  // no masks: nothing to compare with (said by the BOP check)
+  if (!full) return 0;  // no masks: nothing to compare with (said by the BOP check)
   std::optional<Image16> depth;
   const fs::path depth_path = DatasetPaths(fs::path(), DatasetLayout::kBop).DepthPath(s.dir, job.im_id);
   try {
@@ -212,6 +222,13 @@ void CheckVolume(const FruxelScene& s, const VolumeJob& job, FindingSink& sink) 
   const int f = g.downsample;
   long long should_fill = 0, should_empty = 0, depth_off = 0, label_off = 0, compared = 0, depth_compared = 0;
   double worst_slices = 0;
+  if (map) *map = Image8(W, H, 3, 0);
+  auto paint = [&](int i, int j, const uint8_t* rgb) {
+    if (!map) return;
+    for (int y = f * j; y < f * j + f; ++y)
+      for (int x = f * i; x < f * i + f; ++x)
+        for (int c = 0; c < 3; ++c) map->at(x, y, c) = rgb[c];
+  };
   for (int j = 0; j < g.height(); ++j)
     for (int i = 0; i < g.width(); ++i) {
       Region r;
@@ -229,18 +246,21 @@ void CheckVolume(const FruxelScene& s, const VolumeJob& job, FindingSink& sink) 
         }
       const bool occupied = front.at(i, j) != 0;
       const bool in_range = depth ? r.dmin >= g.z_near && r.dmax < g.z_far : true;
-      if (!r.any_in || (r.all_in && in_range)) ++compared;
-      if (!r.any_in && occupied) ++should_empty;
-      if (r.all_in && in_range && r.owner >= 0 && !occupied) ++should_fill;
+      const bool clear = !r.any_in || (r.all_in && in_range);
+      compared += clear;
+      paint(i, j, occupied ? (clear ? kAgreeFull : kLooseFull) : (clear ? kAgreeEmpty : kLooseEmpty));
+      if (!r.any_in && occupied) ++should_empty, paint(i, j, kShouldEmpty);
+      if (r.all_in && in_range && r.owner >= 0 && !occupied) ++should_fill, paint(i, j, kShouldFill);
       if (!occupied || r.owner < 0) continue;
-      if (s.labels == "instance" && front.at(i, j) != r.owner + 1) ++label_off;
-      if (s.labels == "class" && front.at(i, j) != gt[static_cast<size_t>(r.owner)].obj_id) ++label_off;
+      if ((s.labels == "instance" && front.at(i, j) != r.owner + 1) ||
+          (s.labels == "class" && front.at(i, j) != gt[static_cast<size_t>(r.owner)].obj_id))
+        ++label_off, paint(i, j, kLabelOff);
       if (!depth || !in_range) continue;
       ++depth_compared;
       const double z = front_depth.at(i, j), s_z = g.slice_thickness();
       const double off = std::max({0.0, r.dmin - s_z - z, z - r.dmax - s_z}) / s_z;
       worst_slices = std::max(worst_slices, off);
-      if (off > 0) ++depth_off;
+      if (off > 0) ++depth_off, paint(i, j, kDepthOff);
     }
   sink.Items("silhouette");
   sink.Observe("silhouette", static_cast<double>(should_fill + should_empty + label_off),
@@ -256,7 +276,8 @@ void CheckVolume(const FruxelScene& s, const VolumeJob& job, FindingSink& sink) 
                    {"compared_columns", compared}};
     sink.Add(std::move(fnd));
   }
-  if (!depth) return;
+  const long long disagree = should_fill + should_empty + label_off + depth_off;
+  if (!depth) return disagree;
   sink.Items("front_depth");
   sink.Observe("front_depth", worst_slices, Fmt("%.2f slice(s) beyond the one-slice tolerance", worst_slices) + " at " + file);
   if (depth_off > 0) {
@@ -268,6 +289,27 @@ void CheckVolume(const FruxelScene& s, const VolumeJob& job, FindingSink& sink) 
     fnd.numbers = {{"columns_off", depth_off}, {"compared_columns", depth_compared}};
     sink.Add(std::move(fnd));
   }
+  return disagree;
+}
+
+// The report's figure of a volume: its column map beside the stored RGB.
+ReportFigure VolumeFigure(const FruxelScene& s, const VolumeJob& job, Image8 map) {
+  ReportFigure fig;
+  fig.file = (fs::path(s.rel) / job.file.lexically_relative(s.dir)).generic_string();
+  fig.title = fig.file;
+  fig.legend = kMapLegend;
+  fig.images.push_back({"fruxel columns", std::move(map)});
+  for (const char* ext : {"png", "jpg"}) {
+    const fs::path rgb = DatasetPaths(fs::path(), DatasetLayout::kBop).RgbPath(s.dir, job.im_id, ext);
+    if (!fs::exists(rgb)) continue;
+    try {
+      fig.images.push_back({"stored RGB", ReadPng8(rgb)});
+    } catch (const std::exception&) {
+      // said by the BOP checks
+    }
+    break;
+  }
+  return fig;
 }
 
 // Z-GAN: FruxelModels/<name>.npy (|u1 0/1, (H, W, D), one shape) beside ColorImages/<name>.<png|jpg>.
@@ -408,15 +450,28 @@ ValidationReport RunValidateFruxel(const ValidateOptions& o, ProgressReporter& p
   report.frames_total = static_cast<int>(all.size());
   report.frames_checked = static_cast<int>(jobs.size());
   std::vector<FindingSink> sinks(jobs.size());
+  std::vector<long long> disagree(jobs.size(), 0);
   {
     ProgressTask task(progress, "validate fruxel", static_cast<long long>(jobs.size()));
     ParallelFor(static_cast<int>(jobs.size()), o.threads, [&](int i) {
-      CheckVolume(scenes[jobs[i].scene], jobs[i], sinks[i]);
+      disagree[i] = CheckVolume(scenes[jobs[i].scene], jobs[i], sinks[i], nullptr);
       task.Advance();
     });
     task.Finish();
   }
   for (FindingSink& s : sinks) report.sink.Merge(std::move(s));
+  if (!o.report_dir.empty()) {  // the worst volumes pictured, drawn again
+    std::vector<size_t> order;
+    for (size_t i = 0; i < jobs.size(); ++i)
+      if (disagree[i] > 0) order.push_back(i);
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return disagree[a] > disagree[b]; });
+    for (size_t k = 0; k < order.size() && static_cast<int>(k) < o.html_frames; ++k) {
+      FindingSink scratch;
+      Image8 map;
+      CheckVolume(scenes[jobs[order[k]].scene], jobs[order[k]], scratch, &map);
+      report.figures.push_back(VolumeFigure(scenes[jobs[order[k]].scene], jobs[order[k]], std::move(map)));
+    }
+  }
   report.detection = std::to_string(scenes.size()) + " scene(s) with scene_fruxel.json";
   return report;
 }

@@ -95,6 +95,17 @@ std::string ValidationReportHtml(const ValidationReport& r, const BopReportPictu
       h += "</ul></div>";
     }
   }
+  if (!r.figures.empty()) {
+    h += "<h2>Worst items</h2>";
+    for (const ReportFigure& fig : r.figures) {
+      h += "<h3>" + Escape(fig.title) + "</h3><p>" + Escape(fig.legend) + "</p><div class=frame>";
+      for (const auto& [alt, img] : fig.images) h += Img(img, alt);
+      h += "<ul>";
+      for (const Finding& f : r.sink.findings())
+        if (f.file == fig.file) h += "<li><b>" + Escape(f.check) + "</b>: " + Escape(f.message) + "</li>";
+      h += "</ul></div>";
+    }
+  }
   h += "<h2>Findings</h2>";
   if (r.sink.findings().empty()) h += "<p>None.</p>";
   else {

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "libdata/image.h"
+
 namespace gtforge {
 
 enum class Severity { kError, kWarning };
@@ -61,6 +63,14 @@ class FindingSink {
   std::map<std::string, CheckTally> tallies_;
 };
 
+// A picture of report.html for the kinds other than BOP (BOP's worst frames are in
+// validate_bop.h): a title, the images side by side with a legend, and the file whose findings
+// are listed beside it.
+struct ReportFigure {
+  std::string title, file, legend;
+  std::vector<std::pair<std::string, Image8>> images;  // (alt text, RGB image)
+};
+
 struct ValidationReport {
   std::string path;       // the dataset as given
   std::string kind;       // "bop", "sixd", "scannet-votenet", ... (ValidateKinds())
@@ -73,6 +83,7 @@ struct ValidationReport {
   std::string exact_because;   // why
   nlohmann::json settings = nlohmann::json::object();  // tolerances used
   std::vector<std::string> fixed_files;                // written by --fix (old kept as *.bak)
+  std::vector<ReportFigure> figures;                   // report.html pictures of the other kinds
 };
 
 // report.json: {path, kind, detection, frames, settings, summary: [{check, items, failures,
