@@ -102,4 +102,29 @@ BoxRowComparison CompareBoxRows(const double* s, const double* r) {
   return c;
 }
 
+BoxRowPairing PairBoxRows(const std::vector<double>& stored, const std::vector<double>& recomputed, double tolerance) {
+  const size_t m = stored.size() / 7, r = recomputed.size() / 7;
+  BoxRowPairing p;
+  p.recomputed_of_stored.assign(m, -1);
+  if (m == r) {
+    for (size_t i = 0; i < m; ++i) p.recomputed_of_stored[i] = static_cast<long>(i);
+    return p;
+  }
+  auto fits = [&](size_t i, size_t j) {
+    const BoxRowComparison c = CompareBoxRows(&stored[i * 7], &recomputed[j * 7]);
+    return c.same_label && c.outside <= tolerance;
+  };
+  size_t next = 0;
+  for (size_t i = 0; i < m; ++i) {
+    size_t j = next;
+    while (j < r && !fits(i, j)) ++j;
+    if (j == r) continue;
+    for (size_t k = next; k < j; ++k) p.unpaired_recomputed.push_back(k);
+    p.recomputed_of_stored[i] = static_cast<long>(j);
+    next = j + 1;
+  }
+  for (size_t k = next; k < r; ++k) p.unpaired_recomputed.push_back(k);
+  return p;
+}
+
 }  // namespace gtforge

@@ -44,4 +44,14 @@ struct BoxRowComparison {
 };
 BoxRowComparison CompareBoxRows(const double* stored, const double* recomputed);
 
+// Pairs stored box rows with recomputed ones (both M*7, in instance order). Equal counts: row by
+// row. Otherwise each stored row takes the first following recomputed row of its label whose
+// points it contains (within `tolerance` m); recomputed rows skipped over have no stored box, and
+// a stored row without a partner has no points in the file (its instance fell out of a subset).
+struct BoxRowPairing {
+  std::vector<long> recomputed_of_stored;  // per stored row: index of its recomputed row, -1 none
+  std::vector<size_t> unpaired_recomputed;
+};
+BoxRowPairing PairBoxRows(const std::vector<double>& stored, const std::vector<double>& recomputed, double tolerance);
+
 }  // namespace gtforge

@@ -139,19 +139,26 @@ TEST_F(ValidateScannetTest, WrongDtypeCountsLabelAndAxisAlignmentAreCaught) {
 // A VoteNet folder written here with hand-computed boxes (files by hand, independent of
 // formats/npy.h): instance 1 (chair, nyu40 5) spans (0,0,0)..(1,2,3), instance 2 (wall, nyu40 1)
 // gets no box, instance 3 (table, 7) spans (-1,-1,0)..(-0.5,0,0.25).
-void WriteHandMadeVotenet(const fs::path& dir, double shift_table_box) {
+// drop_table_points: instance 3's points unlabelled (as a subset that missed it would leave it);
+// drop_chair_box: the chair's row left out of _bbox.npy.
+void WriteHandMadeVotenet(const fs::path& dir, double shift_table_box, bool drop_table_points = false,
+                          bool drop_chair_box = false) {
   const std::vector<std::array<float, 3>> pts = {{0, 0, 0}, {1, 2, 3}, {0.5f, 1, 1}, {5, 5, 5}, {-1, -1, 0}, {-0.5f, 0, 0.25f}, {9, 9, 9}};
-  const std::vector<uint32_t> sem = {5, 5, 5, 1, 7, 7, 0}, ins = {1, 1, 1, 2, 3, 3, 0};
+  std::vector<uint32_t> sem = {5, 5, 5, 1, 7, 7, 0}, ins = {1, 1, 1, 2, 3, 3, 0};
+  if (drop_table_points) sem[4] = sem[5] = ins[4] = ins[5] = 0;
   std::vector<float> vert;
   for (const auto& p : pts) vert.insert(vert.end(), {p[0], p[1], p[2], 10, 20, 30});
-  const std::vector<double> bbox = {0.5, 1, 1.5, 1, 2, 3, 5, -0.75 + shift_table_box, -0.5, 0.125, 0.5, 1, 0.25, 7};
+  std::vector<double> bbox = {0.5, 1, 1.5, 1, 2, 3, 5, -0.75 + shift_table_box, -0.5, 0.125, 0.5, 1, 0.25, 7};
+  if (drop_chair_box) bbox.erase(bbox.begin(), bbox.begin() + 7);
+  const std::string rows = std::to_string(bbox.size() / 7);
   auto put = [&](const std::string& name, const std::string& dict, const void* data, size_t bytes) {
     WriteFileAtomic(dir / name, testing::NpyHeaderV1(dict) + std::string(static_cast<const char*>(data), bytes));
   };
   put("scene0100_00_vert.npy", "{'descr': '<f4', 'fortran_order': False, 'shape': (7, 6), }", vert.data(), vert.size() * 4);
   put("scene0100_00_sem_label.npy", "{'descr': '<u4', 'fortran_order': False, 'shape': (7,), }", sem.data(), 28);
   put("scene0100_00_ins_label.npy", "{'descr': '<u4', 'fortran_order': False, 'shape': (7,), }", ins.data(), 28);
-  put("scene0100_00_bbox.npy", "{'descr': '<f8', 'fortran_order': False, 'shape': (2, 7), }", bbox.data(), bbox.size() * 8);
+  put("scene0100_00_bbox.npy", "{'descr': '<f8', 'fortran_order': False, 'shape': (" + rows + ", 7), }", bbox.data(),
+      bbox.size() * 8);
 }
 
 TEST(ValidateScannet, HandMadeVotenetFolderAgreesAndItsBadBoxIsNamed) {
@@ -163,6 +170,19 @@ TEST(ValidateScannet, HandMadeVotenetFolderAgreesAndItsBadBoxIsNamed) {
   const ValidationReport r = Validate(bad.path());
   EXPECT_TRUE(Has(r, "boxes", "scene0100_00_bbox.npy", "row 1 (instance 3)")) << All(r);
   EXPECT_EQ(r.sink.errors(), 1) << All(r);
+}
+
+TEST(ValidateScannet, BoxWithoutPointsIsAWarningAndPointsWithoutBoxAnError) {
+  TempDir subset, missing;
+  WriteHandMadeVotenet(subset.path(), 0, /*drop_table_points=*/true);
+  const ValidationReport s = Validate(subset.path());
+  EXPECT_EQ(s.sink.errors(), 0) << All(s);
+  ASSERT_EQ(s.sink.warnings(), 1) << All(s);
+  EXPECT_NE(s.sink.findings()[0].message.find("1 without any point"), std::string::npos) << All(s);
+  WriteHandMadeVotenet(missing.path(), 0, false, /*drop_chair_box=*/true);
+  const ValidationReport m = Validate(missing.path());
+  EXPECT_TRUE(Has(m, "boxes", "scene0100_00_bbox.npy", "instance 1 (nyu40 5) has points but no box row")) << All(m);
+  EXPECT_EQ(m.sink.errors(), 1) << All(m);
 }
 
 TEST(ValidateScannet, MaxPointsExportBoxesAreWarningsNotErrors) {

@@ -248,42 +248,48 @@ class SceneCheck {
     auto it = files_.boxes.find(suffix);
     if (it == files_.boxes.end()) return;
     const std::vector<double>& stored = it->second;
-    const size_t m = stored.size() / 7;
-    sink_.Items("boxes");
-    if (m != rec.rows()) {
-      std::string ids;
-      for (uint32_t i : rec.instance) ids += (ids.empty() ? "" : " ") + std::to_string(i);
-      Finding& f = Add("boxes", suffix,
-                       std::to_string(m) + " rows, but " + std::to_string(rec.rows()) +
-                           " instances of the 18 classes have points in _vert/_ins_label/_sem_label (instances: " +
-                           (ids.empty() ? "none" : ids) + ")");
-      f.numbers = {{"rows", m}, {"recomputed_rows", rec.rows()}};
-      return;
-    }
-    for (size_t r = 0; r < m; ++r) {
-      if (r > 0) sink_.Items("boxes");
-      const BoxRowComparison c = CompareBoxRows(&stored[r * 7], &recomputed[r * 7]);
+    const BoxRowPairing pairs = PairBoxRows(stored, recomputed, kBoxTolerance);
+    long long larger = 0, pointless = 0;
+    double max_slack = 0;
+    for (size_t r = 0; r < pairs.recomputed_of_stored.size(); ++r) {
+      sink_.Items("boxes");
+      const long q = pairs.recomputed_of_stored[r];
+      if (q < 0) {
+        ++pointless;
+        continue;
+      }
+      const double* want = &recomputed[static_cast<size_t>(q) * 7];
+      const BoxRowComparison c = CompareBoxRows(&stored[r * 7], want);
       const double worst = std::max(c.outside, c.slack);
       sink_.Observe("boxes", worst, Fmt("box corners %.3g m from the recomputed ones", worst) + " at " + File(suffix) +
                                         " row " + std::to_string(r));
-      nlohmann::json numbers = {{"row", r}, {"instance", rec.instance[r]}, {"outside_m", c.outside}, {"slack_m", c.slack},
-                                {"stored", std::vector<double>(&stored[r * 7], &stored[r * 7 + 7])},
-                                {"recomputed", std::vector<double>(&recomputed[r * 7], &recomputed[r * 7 + 7])}};
-      const std::string where = "row " + std::to_string(r) + " (instance " + std::to_string(rec.instance[r]) + ")";
-      if (!c.same_label) {
-        Add("boxes", suffix, where + Fmt(": label %g, the instance's vertices say %g", stored[r * 7 + 6], recomputed[r * 7 + 6]))
-            .numbers = numbers;
-      } else if (c.outside > kBoxTolerance) {
-        Add("boxes", suffix, where + Fmt(": the instance's points reach %.4g m outside the box (recomputed centre "
-                                         "%.4f %.4f ...)", c.outside, recomputed[r * 7], recomputed[r * 7 + 1]))
-            .numbers = numbers;
-      } else if (c.slack > kBoxTolerance) {
-        Add("boxes", suffix, where + Fmt(": the box is up to %.4g m larger than its instance's points (expected only "
-                                         "when the points are a subset, e.g. `scannet export --max-points`)", c.slack),
-            Severity::kWarning)
-            .numbers = numbers;
-      }
+      const nlohmann::json numbers = {{"row", r}, {"instance", rec.instance[q]}, {"outside_m", c.outside},
+                                      {"slack_m", c.slack}, {"stored", std::vector<double>(&stored[r * 7], &stored[r * 7 + 7])},
+                                      {"recomputed", std::vector<double>(want, want + 7)}};
+      const std::string where = "row " + std::to_string(r) + " (instance " + std::to_string(rec.instance[q]) + ")";
+      if (!c.same_label)
+        Add("boxes", suffix, where + Fmt(": label %g, the instance's vertices say %g", stored[r * 7 + 6], want[6])).numbers = numbers;
+      else if (c.outside > kBoxTolerance)
+        Add("boxes", suffix, where + Fmt(": the instance's points reach %.4g m outside the box (recomputed centre x %.4f "
+                                         "y %.4f ...)", c.outside, want[0], want[1])).numbers = numbers;
+      else if (c.slack > kBoxTolerance)
+        ++larger, max_slack = std::max(max_slack, c.slack);
     }
+    for (size_t q : pairs.unpaired_recomputed) {
+      sink_.Items("boxes");
+      Add("boxes", suffix, "instance " + std::to_string(rec.instance[q]) + Fmt(" (nyu40 %g) has points but no box row",
+                                                                                recomputed[q * 7 + 6]))
+          .numbers = {{"instance", rec.instance[q]}};
+    }
+    // A subset of the points (VoteNet's and mmdet3d's exporters keep 50000 by default, gtforge's
+    // --max-points) leaves boxes larger than their points and small instances without points.
+    if (larger + pointless > 0)
+      Add("boxes", suffix, std::to_string(larger) + " box(es) larger than their instance's points (by up to " +
+                               Fmt("%.4g m", max_slack) + "), " + std::to_string(pointless) +
+                               " without any point of their label inside: expected only when the points are a subset "
+                               "(the exporters' max_num_point / `scannet export --max-points`)",
+          Severity::kWarning)
+          .numbers = {{"larger_boxes", larger}, {"max_slack_m", max_slack}, {"boxes_without_points", pointless}};
   }
 
   const fs::path& root_;
