@@ -368,6 +368,13 @@ TEST_F(ValidateRenderedKindsTest, FruxelSeededDefectsAreCaught) {
   const ValidationReport r2 = Validate(d, "fruxel");
   EXPECT_TRUE(Has(r2, "dtype_shape", "fruxel/000000.npy", "'|u1'")) << All(r2);
   EXPECT_TRUE(Has(r2, "ids", "fruxel/000001.npy", "missing")) << All(r2);
+  // scene_fruxel.json whose slice thickness does not follow from near, far and slices.
+  const fs::path meta = d / "train_pbr" / "000000" / "scene_fruxel.json";
+  json j = json::parse(ReadFileBytes(meta));
+  j["slice_thickness"] = j["slice_thickness"].get<double>() * 2;
+  WriteFileAtomic(meta, j.dump(1));
+  const ValidationReport r3 = Validate(d, "fruxel");
+  EXPECT_TRUE(Has(r3, "schema", "scene_fruxel.json", "slice_thickness")) << All(r3);
 }
 
 TEST_F(ValidateRenderedKindsTest, ZganImageOfTheWrongSizeIsCaught) {
