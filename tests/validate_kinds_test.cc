@@ -300,16 +300,20 @@ void Render(const fs::path& out, DatasetLayout layout, const TempDir& dir) {
 
 class ValidateRenderedKindsTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = new TempDir;
+  static void SetUpTestSuite() { dir_ = new TempDir; }
+  static void TearDownTestSuite() { delete dir_; }
+  // Rendered on first use (ctest runs each test in its own process): "bop" with its fruxel
+  // volumes and "zgan", or "sixd".
+  static void Need(const std::string& what) {
+    if (fs::exists(*dir_ / what)) return;
+    if (what == "sixd") return Render(*dir_ / "sixd", DatasetLayout::kSixd, *dir_);
     Render(*dir_ / "bop", DatasetLayout::kBop, *dir_);
-    Render(*dir_ / "sixd", DatasetLayout::kSixd, *dir_);
     const auto r = RunGtforge("fruxel " + Q(*dir_ / "bop") + " --near 0.2 --far 1.2 --slices 32 --downsample 2 "
                               "--labels instance -j 2 -q --zgan " + Q(*dir_ / "zgan"));
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }
-  static void TearDownTestSuite() { delete dir_; }
   fs::path Copy(const std::string& from, const std::string& name) {
+    Need(from);
     fs::copy(*dir_ / from, *dir_ / name, fs::copy_options::recursive);
     return *dir_ / name;
   }
@@ -332,6 +336,7 @@ class ValidateRenderedKindsTest : public ::testing::Test {
 TempDir* ValidateRenderedKindsTest::dir_ = nullptr;
 
 TEST_F(ValidateRenderedKindsTest, FruxelVolumesGtforgeWroteAreClean) {
+  Need("bop");
   EXPECT_EQ(DetectDatasetKind(*dir_ / "bop").kind, "bop");
   EXPECT_NE(DetectDatasetKind(*dir_ / "bop").because.find("--kind fruxel"), std::string::npos);
   const ValidationReport r = Validate(*dir_ / "bop", "fruxel");
@@ -387,6 +392,7 @@ TEST_F(ValidateRenderedKindsTest, ZganImageOfTheWrongSizeIsCaught) {
 }
 
 TEST_F(ValidateRenderedKindsTest, SixdDatasetIsCleanAndItsDefectsAreCaught) {
+  Need("sixd");
   const ValidationReport clean = Validate(*dir_ / "sixd");
   EXPECT_EQ(clean.kind, "sixd");
   ExpectClean(clean);

@@ -102,8 +102,8 @@ void AddValidateCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--max-frames", o->max_frames, "check at most N frames (default: all)");
   cmd->add_option("--every", o->every, "check every K-th frame (default 1)");
   cmd->add_flag("--fix", o->fix, "rewrite scene_gt_info.json, models_info.json and test_targets_bop19.json from the "
-                                 "recomputed values where they differ (old files kept as *.bak); needs the full pass");
-  cmd->add_option("--html-frames", o->html_frames, "worst frames pictured in report.html (default 6)")
+                                 "recomputed values where they differ (old files kept as *.bak); BOP only; needs the full pass");
+  cmd->add_option("--html-frames", o->html_frames, "worst frames (bop, sixd) or volumes (fruxel) pictured in report.html (default 6)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--list", *max_listed, "findings printed on the terminal (default 50, -1: all)");
   cmd->add_option("-j,--threads", o->threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
