@@ -277,6 +277,10 @@ TEST_F(ValidatePosedImagesTest, Mmdet3dPosedImagesLayout) {
   EXPECT_TRUE(Has(r, "layout", "00099.txt", "has no image")) << All(r);
   EXPECT_EQ(r.sink.errors(), 1) << All(r);
   EXPECT_EQ(r.sink.warnings(), 1) << All(r);
+  // A second scene without its intrinsic.txt is named, not skipped.
+  fs::copy(Scene(d), d / "scene0006_00", fs::copy_options::recursive);
+  fs::remove(d / "scene0006_00" / "intrinsic.txt");
+  EXPECT_TRUE(Has(Validate(d), "intrinsics", "scene0006_00", "no intrinsic.txt")) << All(Validate(d));
 }
 
 // ---------------------------------------------------------------- fruxel, SIXD (rendered here)
@@ -380,6 +384,9 @@ TEST_F(ValidateRenderedKindsTest, FruxelSeededDefectsAreCaught) {
   WriteFileAtomic(meta, j.dump(1));
   const ValidationReport r3 = Validate(d, "fruxel");
   EXPECT_TRUE(Has(r3, "schema", "scene_fruxel.json", "slice_thickness")) << All(r3);
+  fs::create_directories(d / "train_pbr" / "000007");
+  fs::copy(d / "train_pbr" / "000000" / "fruxel", d / "train_pbr" / "000007" / "fruxel", fs::copy_options::recursive);
+  EXPECT_TRUE(Has(Validate(d, "fruxel"), "layout", "train_pbr/000007/fruxel", "without scene_fruxel.json"));
 }
 
 TEST_F(ValidateRenderedKindsTest, ZganImageOfTheWrongSizeIsCaught) {

@@ -114,6 +114,7 @@ ValidationReport RunValidateFruxel(const ValidateOptions& o, ProgressReporter& p
   }
   std::vector<FruxelScene> scenes;
   std::error_code ec;
+  std::vector<std::string> orphans;  // fruxel/ folders without their scene_fruxel.json
   for (auto it = fs::recursive_directory_iterator(o.dataset, ec); it != fs::recursive_directory_iterator(); ++it) {
     if (it.depth() > 2) it.disable_recursion_pending();
     if (it->path().filename() == "scene_fruxel.json") {
@@ -121,12 +122,17 @@ ValidationReport RunValidateFruxel(const ValidateOptions& o, ProgressReporter& p
       s.dir = it->path().parent_path();
       s.rel = s.dir.lexically_relative(o.dataset).generic_string();
       scenes.push_back(std::move(s));
+    } else if (it->path().filename() == "fruxel" && it->is_directory() &&
+               !fs::exists(it->path().parent_path() / "scene_fruxel.json")) {
+      orphans.push_back(it->path().lexically_relative(o.dataset).generic_string());
     }
   }
   std::sort(scenes.begin(), scenes.end(), [](const FruxelScene& a, const FruxelScene& b) { return a.rel < b.rel; });
   if (scenes.empty())
     throw std::runtime_error(o.dataset.string() + ": no {split}/{scene}/scene_fruxel.json and no FruxelModels/: not fruxel volumes");
-  report.sink.Items("layout", static_cast<long long>(scenes.size()));
+  report.sink.Items("layout", static_cast<long long>(scenes.size() + orphans.size()));
+  for (const std::string& dir : orphans)
+    report.sink.Add(MakeFinding("layout", dir, "fruxel volumes without scene_fruxel.json beside them (their grid is unknown)"));
   std::vector<VolumeJob> all;
   for (size_t i = 0; i < scenes.size(); ++i) {
     FruxelScene& s = scenes[i];

@@ -234,6 +234,13 @@ void CheckFrame(const PosedScene& s, const PosedFrame& f, FindingSink& sink, std
 
 bool IsScene(const fs::path& dir) { return fs::exists(dir / "index.json") || fs::exists(dir / "intrinsic.txt"); }
 
+bool HasFrameFiles(const fs::path& dir) {
+  static const std::regex frame(R"(\d+\.(jpg|txt))");
+  for (const auto& e : fs::directory_iterator(dir))
+    if (std::regex_match(e.path().filename().string(), frame)) return true;
+  return false;
+}
+
 }  // namespace
 
 ValidationReport RunValidatePosedImages(const ValidateOptions& o, ProgressReporter& progress) {
@@ -244,8 +251,14 @@ ValidationReport RunValidatePosedImages(const ValidateOptions& o, ProgressReport
     scenes.push_back({o.dataset, "", false, 0, 0, 0, 0, {}});
   } else {
     std::vector<fs::path> dirs;
-    for (const auto& e : fs::directory_iterator(o.dataset))
-      if (e.is_directory() && IsScene(e.path())) dirs.push_back(e.path());
+    for (const auto& e : fs::directory_iterator(o.dataset)) {
+      if (!e.is_directory()) continue;
+      if (IsScene(e.path())) dirs.push_back(e.path());
+      else if (HasFrameFiles(e.path()))  // a scene whose intrinsics are missing is not skipped silently
+        report.sink.Add(MakeFinding("intrinsics", e.path().filename().string(),
+                                    "frames ({i:05d}.jpg / .txt) but no intrinsic.txt or index.json: the colour "
+                                    "intrinsic is missing"));
+    }
     std::sort(dirs.begin(), dirs.end());
     for (const fs::path& d : dirs) scenes.push_back({d, d.filename().string(), false, 0, 0, 0, 0, {}});
   }
