@@ -63,7 +63,7 @@ std::string ValidationReportHtml(const ValidationReport& r, const BopReportPictu
   const long long errors = r.sink.errors(), warnings = r.sink.warnings();
   h += "<h1>gtforge validate: <code>" + Escape(r.path) + "</code></h1><p>Kind <b>" + Escape(r.kind) + "</b> (" +
        Escape(r.detection) + "). " + std::to_string(r.frames_checked) + " of " + std::to_string(r.frames_total) +
-       " frames checked. <b>" + (errors ? std::to_string(errors) + " problem(s)" : std::string("clean")) + "</b>, " +
+       " " + Escape(r.unit) + "(s) checked. <b>" + (errors ? std::to_string(errors) + " problem(s)" : std::string("clean")) + "</b>, " +
        std::to_string(warnings) + " warning(s).</p>";
   if (!r.fixed_files.empty()) {
     h += "<p>--fix rewrote (old files kept as *.bak):";
@@ -72,7 +72,7 @@ std::string ValidationReportHtml(const ValidationReport& r, const BopReportPictu
   }
   h += "<h2>Summary</h2><table><tr><th>check</th><th>what</th><th>items</th><th>failures</th><th>warnings</th><th>worst "
        "case</th></tr>";
-  for (const CheckInfo& c : ValidationChecks()) {
+  for (const CheckInfo& c : ValidationChecks(r.kind)) {
     auto it = r.sink.tallies().find(c.name);
     const CheckTally t = it == r.sink.tallies().end() ? CheckTally() : it->second;
     const char* cls = t.failures ? "bad" : t.warnings ? "warn" : "ok";
@@ -92,6 +92,17 @@ std::string ValidationReportHtml(const ValidationReport& r, const BopReportPictu
       for (const Finding& f : r.sink.findings())
         if (f.scene_id == p.scene_id && f.im_id == p.im_id && f.file.rfind(p.split + "/", 0) == 0)
           h += "<li><b>" + Escape(f.check) + "</b> " + Escape(FindingIds(f)) + ": " + Escape(f.message) + "</li>";
+      h += "</ul></div>";
+    }
+  }
+  if (!r.figures.empty()) {
+    h += "<h2>Worst items</h2>";
+    for (const ReportFigure& fig : r.figures) {
+      h += "<h3>" + Escape(fig.title) + "</h3><p>" + Escape(fig.legend) + "</p><div class=frame>";
+      for (const auto& [alt, img] : fig.images) h += Img(img, alt);
+      h += "<ul>";
+      for (const Finding& f : r.sink.findings())
+        if (f.file == fig.file) h += "<li><b>" + Escape(f.check) + "</b>: " + Escape(f.message) + "</li>";
       h += "</ul></div>";
     }
   }
