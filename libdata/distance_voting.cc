@@ -1,0 +1,152 @@
+// Distance voting (seed 002 §4.1); the steps are listed in libdata/keypoint_voting.h.
+#include <algorithm>
+#include <cmath>
+
+#include "libdata/keypoint_voting.h"
+#include "libdata/keypoint_voting_internal.h"
+
+namespace gtforge {
+
+using namespace voting_internal;
+
+namespace {
+
+// Circle-circle intersections of (pa, ra) and (pb, rb): 0, 1 or 2 points appended to `out`.
+void CircleIntersections(const Eigen::Vector2d& pa, double ra, const Eigen::Vector2d& pb, double rb,
+                         std::vector<Eigen::Vector2d>& out) {
+  const Eigen::Vector2d ab = pb - pa;
+  const double dist = ab.norm();
+  if (!(dist > 0)) return;
+  const double a = (ra * ra - rb * rb + dist * dist) / (2 * dist);
+  const double h2 = ra * ra - a * a;
+  if (h2 < 0) return;  // disjoint or one inside the other: ignored, as the paper does
+  const Eigen::Vector2d dir = ab / dist, mid = pa + a * dir, perp(-dir.y(), dir.x());
+  const double h = std::sqrt(h2);
+  out.push_back(mid + h * perp);
+  if (h > 0) out.push_back(mid - h * perp);
+}
+
+bool Agrees(double d_pred, double d_hyp, double tolerance) {
+  return std::abs(d_pred - d_hyp) < tolerance * std::max(d_pred, 1.0);
+}
+
+// Mask pixels (indices into `pixels`) whose predicted distance agrees with `x`.
+int CountAgreeing(const std::vector<Eigen::Vector2f>& pixels, const std::vector<float>& d, const Eigen::Vector2d& x,
+                  double tolerance, std::vector<int>* inliers) {
+  int count = 0;
+  for (size_t p = 0; p < pixels.size(); ++p) {
+    const double r = (x - pixels[p].cast<double>()).norm();
+    if (Agrees(d[p], r, tolerance)) {
+      ++count;
+      if (inliers) inliers->push_back(static_cast<int>(p));
+    }
+  }
+  return count;
+}
+
+// Gauss-Newton on sum (|x - p| - d_p)^2 over the pixels agreeing with x (re-chosen each step).
+Eigen::Vector2d Refine(const std::vector<Eigen::Vector2f>& pixels, const std::vector<float>& d, Eigen::Vector2d x,
+                       double tolerance) {
+  for (int step = 0; step < 5; ++step) {
+    std::vector<int> inliers;
+    CountAgreeing(pixels, d, x, tolerance, &inliers);
+    Eigen::Matrix2d jtj = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d jtr = Eigen::Vector2d::Zero();
+    for (int p : inliers) {
+      const Eigen::Vector2d diff = x - pixels[p].cast<double>();
+      const double r = diff.norm();
+      if (!(r > 1e-6)) continue;
+      const Eigen::Vector2d j = diff / r;
+      jtj += j * j.transpose();
+      jtr += j * (r - d[p]);
+    }
+    if (!(jtj.determinant() > 1e-9 * (1 + jtj.trace() * jtj.trace()))) break;
+    const Eigen::Vector2d delta = jtj.ldlt().solve(jtr);
+    x -= delta;
+    if (delta.squaredNorm() < 1e-8) break;
+  }
+  return x;
+}
+
+VotedKeypoint VoteOne(const KeypointMaps& maps, int k, const VotingOptions& o, const PixelBox& box) {
+  const int n_pix = maps.pixel_count();
+  Random rng = Random::For({o.seed, static_cast<uint64_t>(k)});
+  std::vector<float> d(n_pix);
+  for (int p = 0; p < n_pix; ++p) d[p] = maps.distances[static_cast<size_t>(p) * maps.keypoints + k];
+
+  // 1-2: hypotheses from circle pairs, inside the mask's neighbourhood.
+  const double grow = o.neighbourhood * box.Side();
+  const Eigen::Vector2d lo = box.lo.cast<double>().array() - grow, hi = box.hi.cast<double>().array() + grow;
+  std::vector<Eigen::Vector2d> hyps, found;
+  for (int i = 0; i < o.pairs; ++i) {
+    int a = 0, b = 0;
+    DrawPair(maps.pixels, 2.f, rng, a, b);
+    found.clear();
+    CircleIntersections(maps.pixels[a].cast<double>(), d[a], maps.pixels[b].cast<double>(), d[b], found);
+    for (const Eigen::Vector2d& h : found)
+      if ((h.array() >= lo.array()).all() && (h.array() <= hi.array()).all()) hyps.push_back(h);
+  }
+  VotedKeypoint out;
+  out.hypotheses = static_cast<int>(hyps.size());
+  if (hyps.empty()) {  // no pair of circles met: report the mask centre with no support
+    out.point = out.mean = ((box.lo + box.hi) / 2).cast<double>();
+    return out;
+  }
+  // 3: the densest circular window.
+  const double window = o.window_px > 0 ? o.window_px : std::max(3.0, 0.05 * box.Diagonal());
+  const double w2 = window * window;
+  int best_density = -1;
+  size_t centre = 0;
+  for (size_t i = 0; i < hyps.size(); ++i) {
+    int density = 0;
+    for (const Eigen::Vector2d& h : hyps) density += (h - hyps[i]).squaredNorm() <= w2;
+    if (density > best_density) best_density = density, centre = i;
+  }
+  std::vector<Eigen::Vector2d> in_window;
+  for (const Eigen::Vector2d& h : hyps)
+    if ((h - hyps[centre]).squaredNorm() <= w2) in_window.push_back(h);
+  std::vector<Eigen::Vector2d> candidates;
+  const size_t n_cand = std::min<size_t>(in_window.size(), o.candidates);
+  for (size_t i = 0; i < n_cand; ++i) candidates.push_back(in_window[i * in_window.size() / n_cand]);
+
+  // 4: score each candidate by the scoring pixels' agreement (Eq. 1).
+  const std::vector<int> scoring = ScoringPixels(n_pix, o.score_pixels, rng);
+  std::vector<float> su(scoring.size()), sv(scoring.size()), sd(scoring.size()), sl(scoring.size());
+  for (size_t i = 0; i < scoring.size(); ++i) {
+    su[i] = maps.pixels[scoring[i]].x();
+    sv[i] = maps.pixels[scoring[i]].y();
+    sd[i] = d[scoring[i]];
+    sl[i] = static_cast<float>(o.tolerance) * std::max(sd[i], 1.f);
+  }
+  std::vector<double> scores(candidates.size());
+  size_t best = 0;
+  for (size_t c = 0; c < candidates.size(); ++c) {
+    const float hx = static_cast<float>(candidates[c].x()), hy = static_cast<float>(candidates[c].y());
+    int w = 0;
+    for (size_t i = 0; i < su.size(); ++i) {
+      const float dx = hx - su[i], dy = hy - sv[i];
+      w += std::abs(std::sqrt(dx * dx + dy * dy) - sd[i]) < sl[i];
+    }
+    scores[c] = w;
+    if (scores[c] > scores[best]) best = c;
+  }
+  // 5: refine the best, then the paper's mean and covariance (Eq. 2, 3).
+  out.point = Refine(maps.pixels, d, candidates[best], o.tolerance);
+  out.inliers = CountAgreeing(maps.pixels, d, out.point, o.tolerance, nullptr);
+  out.confidence = static_cast<double>(out.inliers) / n_pix;
+  WeightedSpread(candidates, scores, out.mean, out.covariance);
+  return out;
+}
+
+}  // namespace
+
+std::vector<VotedKeypoint> VoteKeypointsByDistance(const KeypointMaps& maps, const VotingOptions& options) {
+  options.Check();
+  CheckKeypointMaps(maps, true, false);
+  const PixelBox box = BoxOf(maps.pixels);
+  std::vector<VotedKeypoint> out;
+  for (int k = 0; k < maps.keypoints; ++k) out.push_back(VoteOne(maps, k, options, box));
+  return out;
+}
+
+}  // namespace gtforge

@@ -1,0 +1,48 @@
+// Point-to-plane ICP against a depth image (issue 17, seed 002's last step): model points visible
+// at the pose estimate are moved onto the back-projected depth inside the instance's mask.
+// Correspondences are projective (KinectFusion style): a posed model point is paired with the
+// depth point of the pixel it projects to (rounded), if that pixel is in the mask, has depth and
+// a normal, and the two are closer than max_distance. Each step solves the linearised
+// sum ((R p + t - q) . n_q)^2 for a small camera-frame motion and applies it on the left.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "libdata/image.h"
+#include "libdata/rigid3.h"
+
+namespace gtforge {
+
+// The back-projected depth of one mask, per pixel (row-major, width x height); a pixel without
+// depth, outside the mask, or without mask neighbours on both sides has valid = 0.
+struct DepthCloud {
+  int width = 0, height = 0;
+  std::vector<Eigen::Vector3f> points;   // camera frame, metres
+  std::vector<Eigen::Vector3f> normals;  // unit, towards the camera
+  std::vector<uint8_t> valid;
+  int valid_count = 0;
+};
+
+// `depth_m`: camera z in metres (0 = none); `mask`: non-zero = the instance. Normals from the
+// cross product of the central differences along x and y.
+DepthCloud BackProjectDepth(const ImageF& depth_m, const Image8& mask, const Eigen::Matrix3d& K);
+
+struct IcpOptions {
+  int iterations = 20;
+  double max_distance = 0.02;  // m: pairs farther apart are rejected
+  int min_pairs = 10;          // fewer pairs: stop (the result keeps the last good pose)
+};
+
+struct IcpResult {
+  Rigid3 cam_from_model;
+  int pairs = 0;             // at the result
+  int iterations = 0;
+  double rms_before = -1;    // point-to-plane RMS (m) at the start; -1 when too few pairs
+  double rms_after = -1;     // and at the result
+};
+
+IcpResult PointToPlaneIcp(const std::vector<Eigen::Vector3d>& model_points, const Rigid3& initial,
+                          const DepthCloud& target, const Eigen::Matrix3d& K, const IcpOptions& options);
+
+}  // namespace gtforge

@@ -1,0 +1,131 @@
+// Vector voting (PVNet's RANSAC voting); the steps are listed in libdata/keypoint_voting.h.
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "libdata/keypoint_voting.h"
+#include "libdata/keypoint_voting_internal.h"
+
+namespace gtforge {
+
+using namespace voting_internal;
+
+namespace {
+
+// The intersection of the lines a + s va and b + t vb; false when they are (nearly) parallel.
+bool LineIntersection(const Eigen::Vector2d& a, const Eigen::Vector2d& va, const Eigen::Vector2d& b,
+                      const Eigen::Vector2d& vb, Eigen::Vector2d& x) {
+  const double det = va.y() * vb.x() - va.x() * vb.y();  // of [va, -vb]
+  if (std::abs(det) < 1e-6) return false;
+  const Eigen::Vector2d ab = b - a;
+  const double s = (ab.y() * vb.x() - ab.x() * vb.y()) / det;
+  x = a + s * va;
+  return std::isfinite(x.x()) && std::isfinite(x.y());
+}
+
+struct PixelVectors {
+  std::vector<float> u, v, vx, vy;
+  void Add(const Eigen::Vector2f& p, float dx, float dy) {
+    u.push_back(p.x()), v.push_back(p.y()), vx.push_back(dx), vy.push_back(dy);
+  }
+  // Pixels whose vector points at h within the cosine threshold (PVNet's inlier test).
+  int Count(const Eigen::Vector2d& h, float cos_threshold, std::vector<int>* inliers = nullptr) const {
+    const float hx = static_cast<float>(h.x()), hy = static_cast<float>(h.y());
+    int count = 0;
+    for (size_t i = 0; i < u.size(); ++i) {
+      const float dx = hx - u[i], dy = hy - v[i];
+      const bool in = dx * vx[i] + dy * vy[i] > cos_threshold * std::sqrt(dx * dx + dy * dy);
+      count += in;
+      if (in && inliers) inliers->push_back(static_cast<int>(i));
+    }
+    return count;
+  }
+};
+
+// The point nearest (in squared distance) to the lines of the pixels `inliers`.
+bool NearestToLines(const PixelVectors& all, const std::vector<int>& inliers, Eigen::Vector2d& x) {
+  Eigen::Matrix2d a = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d b = Eigen::Vector2d::Zero();
+  for (int i : inliers) {
+    const Eigen::Vector2d n(-all.vy[i], all.vx[i]), p(all.u[i], all.v[i]);
+    const Eigen::Matrix2d nn = n * n.transpose();
+    a += nn;
+    b += nn * p;
+  }
+  if (!(a.determinant() > 1e-9 * (1 + a.trace() * a.trace()))) return false;
+  x = a.ldlt().solve(b);
+  return true;
+}
+
+VotedKeypoint VoteOne(const KeypointMaps& maps, int k, const VotingOptions& o, const PixelBox& box) {
+  const int n_pix = maps.pixel_count();
+  Random rng = Random::For({o.seed, static_cast<uint64_t>(k)});
+  PixelVectors all;
+  for (int p = 0; p < n_pix; ++p) {
+    const size_t i = 2 * (static_cast<size_t>(p) * maps.keypoints + k);
+    all.Add(maps.pixels[p], maps.vectors[i], maps.vectors[i + 1]);
+  }
+  PixelVectors scoring;
+  for (int p : ScoringPixels(n_pix, o.score_pixels, rng)) scoring.Add(maps.pixels[p], all.vx[p], all.vy[p]);
+  const float cos_t = static_cast<float>(o.inlier_cos);
+
+  std::vector<Eigen::Vector2d> hyps;
+  std::vector<double> counts;
+  int best = -1;
+  for (int round = 0; round < o.max_rounds; ++round) {
+    for (int i = 0; i < o.pairs; ++i) {
+      int a = 0, b = 0;
+      DrawPair(maps.pixels, 2.f, rng, a, b);
+      Eigen::Vector2d h;
+      if (!LineIntersection(maps.pixels[a].cast<double>(), {all.vx[a], all.vy[a]}, maps.pixels[b].cast<double>(),
+                            {all.vx[b], all.vy[b]}, h))
+        continue;
+      hyps.push_back(h);
+      counts.push_back(scoring.Count(h, cos_t));
+      if (best < 0 || counts.back() > counts[best]) best = static_cast<int>(hyps.size()) - 1;
+    }
+    if (best < 0) continue;
+    const double ratio = counts[best] / scoring.u.size();
+    if (1 - std::pow(1 - ratio * ratio, static_cast<double>(hyps.size())) > o.confidence) break;
+  }
+  VotedKeypoint out;
+  out.hypotheses = static_cast<int>(hyps.size());
+  if (best < 0) {  // every pair was parallel
+    out.point = out.mean = ((box.lo + box.hi) / 2).cast<double>();
+    return out;
+  }
+  // Least squares over the winner's inliers among all pixels, twice (inliers re-chosen).
+  Eigen::Vector2d x = hyps[best];
+  for (int step = 0; step < 2; ++step) {
+    std::vector<int> inliers;
+    all.Count(x, cos_t, &inliers);
+    if (!NearestToLines(all, inliers, x)) break;
+  }
+  out.point = x;
+  out.inliers = all.Count(x, cos_t);
+  out.confidence = static_cast<double>(out.inliers) / n_pix;
+  // PVNet's uncertainty: the best-supported hypotheses weighted by their inlier counts.
+  std::vector<int> order(hyps.size());
+  std::iota(order.begin(), order.end(), 0);
+  const size_t top = std::min<size_t>(order.size(), o.candidates);
+  std::partial_sort(order.begin(), order.begin() + top, order.end(),
+                    [&](int a, int b) { return counts[a] > counts[b] || (counts[a] == counts[b] && a < b); });
+  std::vector<Eigen::Vector2d> top_h;
+  std::vector<double> top_w;
+  for (size_t i = 0; i < top; ++i) top_h.push_back(hyps[order[i]]), top_w.push_back(counts[order[i]]);
+  WeightedSpread(top_h, top_w, out.mean, out.covariance);
+  return out;
+}
+
+}  // namespace
+
+std::vector<VotedKeypoint> VoteKeypointsByVector(const KeypointMaps& maps, const VotingOptions& options) {
+  options.Check();
+  CheckKeypointMaps(maps, false, true);
+  const PixelBox box = BoxOf(maps.pixels);
+  std::vector<VotedKeypoint> out;
+  for (int k = 0; k < maps.keypoints; ++k) out.push_back(VoteOne(maps, k, options, box));
+  return out;
+}
+
+}  // namespace gtforge
