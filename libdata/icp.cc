@@ -1,6 +1,7 @@
 #include "libdata/icp.h"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 
 #include "libdata/pnp_refine.h"
@@ -79,26 +80,27 @@ IcpResult PointToPlaneIcp(const std::vector<Eigen::Vector3d>& model, const Rigid
                           const Eigen::Matrix3d& K, const IcpOptions& o) {
   IcpResult out;
   out.cam_from_model = initial;
-  Pairs s = Associate(model, initial, target, K, o.max_distance);
+  auto threshold = [&](int step) { return std::max(o.min_distance, o.max_distance * std::pow(o.shrink, step)); };
+  Pairs s = Associate(model, initial, target, K, threshold(0));
   if (s.count < o.min_pairs) return out;
   out.rms_before = s.Rms();
   out.pairs = s.count;
   out.rms_after = out.rms_before;
   for (int it = 0; it < o.iterations; ++it) {
     Eigen::Matrix<double, 6, 6> a = s.jtj;
-    a.diagonal().array() += 1e-9;
+    a.diagonal().array() += o.damping * s.jtj.diagonal().maxCoeff() + 1e-12;
     const Eigen::Matrix<double, 6, 1> delta = -a.ldlt().solve(s.jtr);
     if (!delta.allFinite()) break;
     const Eigen::Matrix3d dr = RotationFromVector(delta.head<3>());
     const Rigid3 next(dr * out.cam_from_model.rotation, dr * out.cam_from_model.translation + delta.tail<3>());
-    const Pairs ns = Associate(model, next, target, K, o.max_distance);
+    const Pairs ns = Associate(model, next, target, K, threshold(it + 1));
     if (ns.count < o.min_pairs) break;
     out.cam_from_model = next;
     out.iterations = it + 1;
     s = ns;
     out.pairs = s.count;
     out.rms_after = s.Rms();
-    if (delta.norm() < 1e-7) break;
+    if (delta.norm() < 1e-7 && threshold(it + 1) == o.min_distance) break;
   }
   return out;
 }

@@ -2,7 +2,7 @@
 // at the pose estimate are moved onto the back-projected depth inside the instance's mask.
 // Correspondences are projective (KinectFusion style): a posed model point is paired with the
 // depth point of the pixel it projects to (rounded), if that pixel is in the mask, has depth and
-// a normal, and the two are closer than max_distance. Each step solves the linearised
+// a normal, and the two are closer than the step's threshold. Each step solves the linearised
 // sum ((R p + t - q) . n_q)^2 for a small camera-frame motion and applies it on the left.
 #pragma once
 
@@ -30,7 +30,14 @@ DepthCloud BackProjectDepth(const ImageF& depth_m, const Image8& mask, const Eig
 
 struct IcpOptions {
   int iterations = 20;
-  double max_distance = 0.02;  // m: pairs farther apart are rejected
+  // Pairs farther apart than the step's threshold are rejected; the threshold shrinks from
+  // max_distance by `shrink` per step down to min_distance (coarse to fine).
+  double max_distance = 0.05;  // m
+  double min_distance = 0.005; // m
+  double shrink = 0.7;
+  // Levenberg damping, relative to the largest diagonal entry of the normal equations: keeps
+  // motions the depth cannot observe (a sphere's rotation) near zero.
+  double damping = 1e-4;
   int min_pairs = 10;          // fewer pairs: stop (the result keeps the last good pose)
 };
 

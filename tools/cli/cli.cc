@@ -49,6 +49,7 @@ int RunCli(int argc, char** argv) {
   AddMergeCommand(app, exit_code);
   AddSlurmCommand(app, exit_code);
   AddValidateCommand(app, exit_code);
+  AddDecodeCommand(app, exit_code);
   AddBenchCommand(app, exit_code);
   try {
     app.parse(argc, argv);

@@ -30,5 +30,6 @@ void AddArucoCommand(CLI::App& app, int& exit_code);
 void AddMergeCommand(CLI::App& app, int& exit_code);  // tools/cli/merge_command.cc
 void AddSlurmCommand(CLI::App& app, int& exit_code);  // tools/cli/slurm_command.cc
 void AddValidateCommand(CLI::App& app, int& exit_code);
+void AddDecodeCommand(CLI::App& app, int& exit_code);  // tools/cli/decode_command.cc
 
 }  // namespace gtforge

@@ -56,6 +56,8 @@ void CheckRows(const fs::path& csv, const std::vector<BopPoseResult>& rows, cons
   }
 }
 
+}  // namespace
+
 std::vector<int> SceneIdsOfSplit(const fs::path& split_dir) {
   if (!fs::is_directory(split_dir)) throw std::runtime_error(split_dir.string() + ": split folder not found (--split)");
   std::vector<int> ids;
@@ -67,8 +69,6 @@ std::vector<int> SceneIdsOfSplit(const fs::path& split_dir) {
   std::sort(ids.begin(), ids.end());
   return ids;
 }
-
-}  // namespace
 
 PoseEvalInputs ReadPoseEvalInputs(const fs::path& dataset, const std::string& split, const fs::path& pred_csv,
                                   const fs::path& targets_path) {

@@ -53,6 +53,9 @@ struct PoseEvalInputs {
   long long target_instances = 0;        // valid GTs over all images (the recall denominator)
 };
 
+// The numeric scene folder ids of `split_dir`, sorted; throws when it is not a folder.
+std::vector<int> SceneIdsOfSplit(const std::filesystem::path& split_dir);
+
 // Largest deviation from a rotation (RotationError) accepted in a CSV row's R.
 inline constexpr double kMaxRotationDeviation = 1e-3;
 
