@@ -8,7 +8,8 @@ void AddBenchCommand(CLI::App& app, int& exit_code) {
   bench->require_subcommand(1);
   for (auto add : {AddRenderBench, AddFruxelBench, AddEvalDetBench, AddKeypointsBench, AddBoxesBench,
                    AddScannetBench, AddArucoBench, AddCodecsBench, AddEvalPoseBench, AddValidateBench,
-                   AddPathBench, AddSampleBench})
+                   AddPathBench, AddSampleBench,
+                   AddDecodeBench})
     add(*bench, exit_code);
 }
 

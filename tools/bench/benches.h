@@ -46,5 +46,8 @@ void AddPathBench(CLI::App& bench, int& exit_code);
 // sample: ImVoxelNet training samples/s against the read+decode floor of the same images and a
 // numpy implementation of the same encoder.
 void AddSampleBench(CLI::App& bench, int& exit_code);
+// decode: distance and vector voting instances/s (640x480, 8 keypoints) against the same voting
+// in numpy (tools/bench/decode_bench.cc).
+void AddDecodeBench(CLI::App& bench, int& exit_code);
 
 }  // namespace gtforge
