@@ -30,6 +30,26 @@ std::vector<Eigen::Vector2d> ProjectPoints(const Eigen::Matrix3d& K, const Rigid
   return out;
 }
 
+KeypointMaps KeypointMapsFromDense(const float* data, int height, int width, int channels, int keypoints,
+                                   bool distances) {
+  const int per = (distances ? 1 : 2) * keypoints;
+  if (keypoints < 1 || channels != 1 + per)
+    throw std::invalid_argument("dense maps: " + std::to_string(channels) + " channels, expected 1 + " +
+                                (distances ? "N" : "2N") + " = " + std::to_string(1 + per) + " for " +
+                                std::to_string(keypoints) + " keypoints");
+  KeypointMaps m;
+  m.keypoints = keypoints;
+  std::vector<float>& values = distances ? m.distances : m.vectors;
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const float* px = data + (static_cast<size_t>(y) * width + x) * channels;
+      if (!(px[0] > 0.5f)) continue;
+      m.pixels.emplace_back(static_cast<float>(x), static_cast<float>(y));
+      values.insert(values.end(), px + 1, px + 1 + per);
+    }
+  return m;
+}
+
 KeypointMaps KeypointMapsFor(const std::vector<Eigen::Vector2f>& pixels,
                              const std::vector<Eigen::Vector2d>& keypoints_2d, bool distances, bool vectors) {
   KeypointMaps m;

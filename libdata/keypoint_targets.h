@@ -46,6 +46,13 @@ std::vector<Eigen::Vector2f> MaskPixels(const Image8& mask);
 std::vector<Eigen::Vector2d> ProjectPoints(const Eigen::Matrix3d& K, const Rigid3& cam_from_model,
                                            const std::vector<Eigen::Vector3d>& model_points);
 
+// The sparse maps of a dense (H, W, C) float array, C order, as networks output them (and as
+// `gtforge decode --maps` files hold them, docs/decode.md): channel 0 the mask (> 0.5 = object),
+// then N distances (C = 1 + N) or N (du, dv) unit vectors (C = 1 + 2N). Throws
+// std::invalid_argument when C does not match `keypoints` for the kind. Values are not checked.
+KeypointMaps KeypointMapsFromDense(const float* data, int height, int width, int channels, int keypoints,
+                                   bool distances);
+
 // Distance and/or vector maps of `pixels` towards `keypoints_2d`.
 KeypointMaps KeypointMapsFor(const std::vector<Eigen::Vector2f>& pixels,
                              const std::vector<Eigen::Vector2d>& keypoints_2d, bool distances, bool vectors);

@@ -30,4 +30,8 @@ if(TARGET gtforge_python AND NOT GTFORGE_SANITIZE)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_dataloader_test.py
                    $<TARGET_FILE:gtforge> $<TARGET_FILE_DIR:gtforge_python> ${PROJECT_SOURCE_DIR})
   set_tests_properties(python_dataloader PROPERTIES TIMEOUT 300)
+  # The keypoint targets and voting decoders through the module (issue 17).
+  add_test(NAME python_keypoints
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_keypoints_test.py $<TARGET_FILE_DIR:gtforge_python>)
+  set_tests_properties(python_keypoints PROPERTIES TIMEOUT 120)
 endif()

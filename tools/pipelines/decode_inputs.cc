@@ -86,17 +86,7 @@ KeypointMaps ReadInstanceMaps(const fs::path& path, int width, int height, int k
   }
   std::vector<float> v(a.size());
   std::memcpy(v.data(), a.data.data(), a.data.size());
-  KeypointMaps m;
-  m.keypoints = keypoints;
-  const size_t per = channels - 1;
-  for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x) {
-      const float* px = &v[(static_cast<size_t>(y) * width + x) * channels];
-      if (!(px[0] > 0.5f)) continue;
-      m.pixels.emplace_back(static_cast<float>(x), static_cast<float>(y));
-      (distances ? m.distances : m.vectors).insert((distances ? m.distances : m.vectors).end(), px + 1, px + 1 + per);
-    }
-  return m;
+  return KeypointMapsFromDense(v.data(), height, width, static_cast<int>(channels), keypoints, distances);
 }
 
 Image8 ReadVisibleMask(const DecodeFrame& frame, int gt_id) {

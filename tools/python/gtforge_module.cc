@@ -21,6 +21,9 @@
 namespace py = pybind11;
 
 namespace gtforge {
+
+void AddKeypointBindings(py::module_& m);  // tools/python/keypoint_bindings.cc
+
 namespace {
 
 template <typename T>
@@ -78,6 +81,7 @@ ImVoxelDatasetOptions MakeOptions(const std::filesystem::path& images, const std
 PYBIND11_MODULE(gtforge, m) {
   using namespace gtforge;
   m.doc() = "gtforge training core: ScanNet multi-view datasets, the sampler and the ImVoxelNet encoder";
+  AddKeypointBindings(m);
 
   py::class_<ImVoxelDataset>(m, "ImVoxelDataset",
                              "ImVoxelNet samples from `gtforge scannet images` / mmdet3d posed_images folders.\n"
