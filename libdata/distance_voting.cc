@@ -95,11 +95,26 @@ VotedKeypoint VoteOne(const KeypointMaps& maps, int k, const VotingOptions& o, c
   // 3: the densest circular window.
   const double window = o.window_px > 0 ? o.window_px : std::max(3.0, 0.05 * box.Diagonal());
   const double w2 = window * window;
+  // Hypotheses binned in cells at least the window's size: a window meets only the 3 x 3 cells
+  // around its centre's (the counts are those of the all-pairs search).
+  const double cell = std::max(window, (hi - lo).maxCoeff() / 512);  // at most 513 x 513 cells
+  auto cell_of = [&](const Eigen::Vector2d& h) {
+    return Eigen::Vector2i(static_cast<int>((h.x() - lo.x()) / cell), static_cast<int>((h.y() - lo.y()) / cell));
+  };
+  const Eigen::Vector2i cells = cell_of(hi) + Eigen::Vector2i(1, 1);
+  std::vector<std::vector<int>> grid(static_cast<size_t>(cells.x()) * cells.y());
+  for (size_t i = 0; i < hyps.size(); ++i) {
+    const Eigen::Vector2i c = cell_of(hyps[i]);
+    grid[static_cast<size_t>(c.y()) * cells.x() + c.x()].push_back(static_cast<int>(i));
+  }
   int best_density = -1;
   size_t centre = 0;
   for (size_t i = 0; i < hyps.size(); ++i) {
+    const Eigen::Vector2i c = cell_of(hyps[i]);
     int density = 0;
-    for (const Eigen::Vector2d& h : hyps) density += (h - hyps[i]).squaredNorm() <= w2;
+    for (int y = std::max(0, c.y() - 1); y <= std::min(cells.y() - 1, c.y() + 1); ++y)
+      for (int x = std::max(0, c.x() - 1); x <= std::min(cells.x() - 1, c.x() + 1); ++x)
+        for (int j : grid[static_cast<size_t>(y) * cells.x() + x]) density += (hyps[j] - hyps[i]).squaredNorm() <= w2;
     if (density > best_density) best_density = density, centre = i;
   }
   std::vector<Eigen::Vector2d> in_window;
@@ -111,12 +126,15 @@ VotedKeypoint VoteOne(const KeypointMaps& maps, int k, const VotingOptions& o, c
 
   // 4: score each candidate by the scoring pixels' agreement (Eq. 1).
   const std::vector<int> scoring = ScoringPixels(n_pix, o.score_pixels, rng);
-  std::vector<float> su(scoring.size()), sv(scoring.size()), sd(scoring.size()), sl(scoring.size());
+  // |r - d| < l  <=>  (d - l)^2 < r^2 < (d + l)^2 (the lower bound only when d > l): no sqrt, so
+  // the loop vectorises.
+  std::vector<float> su(scoring.size()), sv(scoring.size()), lo2(scoring.size()), hi2(scoring.size());
   for (size_t i = 0; i < scoring.size(); ++i) {
     su[i] = maps.pixels[scoring[i]].x();
     sv[i] = maps.pixels[scoring[i]].y();
-    sd[i] = d[scoring[i]];
-    sl[i] = static_cast<float>(o.tolerance) * std::max(sd[i], 1.f);
+    const float dp = d[scoring[i]], l = static_cast<float>(o.tolerance) * std::max(dp, 1.f);
+    lo2[i] = dp > l ? (dp - l) * (dp - l) : -1.f;
+    hi2[i] = (dp + l) * (dp + l);
   }
   std::vector<double> scores(candidates.size());
   size_t best = 0;
@@ -124,8 +142,8 @@ VotedKeypoint VoteOne(const KeypointMaps& maps, int k, const VotingOptions& o, c
     const float hx = static_cast<float>(candidates[c].x()), hy = static_cast<float>(candidates[c].y());
     int w = 0;
     for (size_t i = 0; i < su.size(); ++i) {
-      const float dx = hx - su[i], dy = hy - sv[i];
-      w += std::abs(std::sqrt(dx * dx + dy * dy) - sd[i]) < sl[i];
+      const float dx = hx - su[i], dy = hy - sv[i], r2 = dx * dx + dy * dy;
+      w += (r2 > lo2[i]) & (r2 < hi2[i]);
     }
     scores[c] = w;
     if (scores[c] > scores[best]) best = c;

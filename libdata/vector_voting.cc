@@ -28,16 +28,23 @@ struct PixelVectors {
   void Add(const Eigen::Vector2f& p, float dx, float dy) {
     u.push_back(p.x()), v.push_back(p.y()), vx.push_back(dx), vy.push_back(dy);
   }
-  // Pixels whose vector points at h within the cosine threshold (PVNet's inlier test).
+  // Pixels whose vector points at h within the cosine threshold (PVNet's inlier test):
+  // dot > cos * r, without the sqrt (so the counting loop vectorises).
   int Count(const Eigen::Vector2d& h, float cos_threshold, std::vector<int>* inliers = nullptr) const {
     const float hx = static_cast<float>(h.x()), hy = static_cast<float>(h.y());
+    const float c2 = cos_threshold * cos_threshold;
+    const bool positive = cos_threshold >= 0;
+    auto in = [&](size_t i) {
+      const float dx = hx - u[i], dy = hy - v[i], dot = dx * vx[i] + dy * vy[i], r2 = dx * dx + dy * dy;
+      return positive ? (dot > 0) & (dot * dot > c2 * r2) : (dot >= 0) | (dot * dot < c2 * r2);
+    };
     int count = 0;
-    for (size_t i = 0; i < u.size(); ++i) {
-      const float dx = hx - u[i], dy = hy - v[i];
-      const bool in = dx * vx[i] + dy * vy[i] > cos_threshold * std::sqrt(dx * dx + dy * dy);
-      count += in;
-      if (in && inliers) inliers->push_back(static_cast<int>(i));
+    if (!inliers) {
+      for (size_t i = 0; i < u.size(); ++i) count += in(i);
+      return count;
     }
+    for (size_t i = 0; i < u.size(); ++i)
+      if (in(i)) inliers->push_back(static_cast<int>(i)), ++count;
     return count;
   }
 };

@@ -1,5 +1,6 @@
 #include "tools/pipelines/decode.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -38,17 +39,28 @@ void CheckOptions(const DecodeOptions& o) {
 }
 
 // The model's surface visible at `pose` inside `mask`: its rendered depth back-projected, in the
-// model frame (at most ~2000 points, evenly spaced).
+// model frame (at most ~2000 points, evenly spaced). Only the mask's bounding box is rendered,
+// with the principal point shifted into it.
 std::vector<Eigen::Vector3d> VisibleModelPoints(const MeshLibrary& library, int mesh, const Rigid3& pose,
                                                 const PinholeCamera& cam, const Image8& mask) {
+  int x0 = mask.width, y0 = mask.height, x1 = -1, y1 = -1;
+  for (int y = 0; y < mask.height; ++y)
+    for (int x = 0; x < mask.width; ++x)
+      if (mask.at(x, y)) x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
+  if (x1 < 0) return {};
+  PinholeCamera box = cam;
+  box.cx -= x0;
+  box.cy -= y0;
+  box.width = x1 - x0 + 1;
+  box.height = y1 - y0 + 1;
   const RayScene scene(library, {MeshInstance{mesh, pose}});
   RenderOptions ro;
   ro.rgb = false;
-  const FrameBuffers fb = RenderFrame(scene, cam, Rigid3(), ro);
+  const FrameBuffers fb = RenderFrame(scene, box, Rigid3(), ro);
   std::vector<Eigen::Vector3d> cam_points;
-  for (int y = 0; y < cam.height; ++y)
-    for (int x = 0; x < cam.width; ++x)
-      if (fb.instance.at(x, y) == 0 && mask.at(x, y)) cam_points.push_back(cam.RayDirection(x, y) * fb.depth.at(x, y));
+  for (int y = 0; y < box.height; ++y)
+    for (int x = 0; x < box.width; ++x)
+      if (fb.instance.at(x, y) == 0 && mask.at(x + x0, y + y0)) cam_points.push_back(box.RayDirection(x, y) * fb.depth.at(x, y));
   const Rigid3 model_from_cam = Inverse(pose);
   const size_t step = cam_points.size() / 2000 + 1;
   std::vector<Eigen::Vector3d> out;
