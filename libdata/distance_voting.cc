@@ -30,17 +30,11 @@ bool Agrees(double d_pred, double d_hyp, double tolerance) {
   return std::abs(d_pred - d_hyp) < tolerance * std::max(d_pred, 1.0);
 }
 
-// Mask pixels (indices into `pixels`) whose predicted distance agrees with `x`.
+// How many mask pixels' predicted distances agree with `x`.
 int CountAgreeing(const std::vector<Eigen::Vector2f>& pixels, const std::vector<float>& d, const Eigen::Vector2d& x,
-                  double tolerance, std::vector<int>* inliers) {
+                  double tolerance) {
   int count = 0;
-  for (size_t p = 0; p < pixels.size(); ++p) {
-    const double r = (x - pixels[p].cast<double>()).norm();
-    if (Agrees(d[p], r, tolerance)) {
-      ++count;
-      if (inliers) inliers->push_back(static_cast<int>(p));
-    }
-  }
+  for (size_t p = 0; p < pixels.size(); ++p) count += Agrees(d[p], (x - pixels[p].cast<double>()).norm(), tolerance);
   return count;
 }
 
@@ -48,20 +42,16 @@ int CountAgreeing(const std::vector<Eigen::Vector2f>& pixels, const std::vector<
 Eigen::Vector2d Refine(const std::vector<Eigen::Vector2f>& pixels, const std::vector<float>& d, Eigen::Vector2d x,
                        double tolerance) {
   for (int step = 0; step < 5; ++step) {
-    std::vector<int> inliers;
-    CountAgreeing(pixels, d, x, tolerance, &inliers);
-    Eigen::Matrix2d jtj = Eigen::Matrix2d::Zero();
-    Eigen::Vector2d jtr = Eigen::Vector2d::Zero();
-    for (int p : inliers) {
-      const Eigen::Vector2d diff = x - pixels[p].cast<double>();
-      const double r = diff.norm();
-      if (!(r > 1e-6)) continue;
-      const Eigen::Vector2d j = diff / r;
-      jtj += j * j.transpose();
-      jtr += j * (r - d[p]);
+    double a = 0, b = 0, c = 0, ra = 0, rb = 0;  // J^T J = [a b; b c], J^T r = [ra rb]
+    for (size_t p = 0; p < pixels.size(); ++p) {
+      const double dx = x.x() - pixels[p].x(), dy = x.y() - pixels[p].y(), r = std::sqrt(dx * dx + dy * dy);
+      if (!Agrees(d[p], r, tolerance) || !(r > 1e-6)) continue;
+      const double jx = dx / r, jy = dy / r, res = r - d[p];
+      a += jx * jx, b += jx * jy, c += jy * jy, ra += jx * res, rb += jy * res;
     }
-    if (!(jtj.determinant() > 1e-9 * (1 + jtj.trace() * jtj.trace()))) break;
-    const Eigen::Vector2d delta = jtj.ldlt().solve(jtr);
+    const double det = a * c - b * b, trace = a + c;
+    if (!(det > 1e-9 * (1 + trace * trace))) break;
+    const Eigen::Vector2d delta((c * ra - b * rb) / det, (a * rb - b * ra) / det);
     x -= delta;
     if (delta.squaredNorm() < 1e-8) break;
   }
@@ -150,7 +140,7 @@ VotedKeypoint VoteOne(const KeypointMaps& maps, int k, const VotingOptions& o, c
   }
   // 5: refine the best, then the paper's mean and covariance (Eq. 2, 3).
   out.point = Refine(maps.pixels, d, candidates[best], o.tolerance);
-  out.inliers = CountAgreeing(maps.pixels, d, out.point, o.tolerance, nullptr);
+  out.inliers = CountAgreeing(maps.pixels, d, out.point, o.tolerance);
   out.confidence = static_cast<double>(out.inliers) / n_pix;
   WeightedSpread(candidates, scores, out.mean, out.covariance);
   return out;

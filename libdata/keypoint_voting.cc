@@ -63,8 +63,10 @@ std::vector<int> ScoringPixels(int pixel_count, int score_pixels, Random& rng) {
     for (int i = 0; i < pixel_count; ++i) idx[i] = i;
     return idx;
   }
-  for (uint32_t i : RandomSubset(pixel_count, score_pixels, rng)) idx.push_back(static_cast<int>(i));
-  std::sort(idx.begin(), idx.end());
+  std::vector<char> chosen(pixel_count, 0);
+  for (uint32_t i : RandomSubset(pixel_count, score_pixels, rng)) chosen[i] = 1;
+  for (int i = 0; i < pixel_count; ++i)
+    if (chosen[i]) idx.push_back(i);
   return idx;
 }
 
