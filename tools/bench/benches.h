@@ -50,5 +50,8 @@ void AddSampleBench(CLI::App& bench, int& exit_code);
 void AddEvalMaskBench(CLI::App& bench, int& exit_code);
 // eval-voxel: eval voxel's IoU and surface distance against naive loops of the same metrics.
 void AddEvalVoxelBench(CLI::App& bench, int& exit_code);
+// decode: distance and vector voting instances/s (640x480, 8 keypoints) against the same voting
+// in numpy (tools/bench/decode_bench.cc).
+void AddDecodeBench(CLI::App& bench, int& exit_code);
 
 }  // namespace gtforge

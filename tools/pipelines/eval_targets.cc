@@ -14,6 +14,8 @@ namespace {
 
 using ImageKey = std::pair<int, int>;  // scene_id, im_id
 
+}  // namespace
+
 std::vector<int> SceneIdsOfSplit(const fs::path& split_dir) {
   if (!fs::is_directory(split_dir)) throw std::runtime_error(split_dir.string() + ": split folder not found (--split)");
   std::vector<int> ids;
@@ -25,8 +27,6 @@ std::vector<int> SceneIdsOfSplit(const fs::path& split_dir) {
   std::sort(ids.begin(), ids.end());
   return ids;
 }
-
-}  // namespace
 
 EvalTargets ReadEvalTargets(const DatasetPaths& paths, const std::string& split, const fs::path& targets_path) {
   EvalTargets out;

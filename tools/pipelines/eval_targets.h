@@ -40,6 +40,9 @@ struct EvalTargets {
 EvalTargets ReadEvalTargets(const DatasetPaths& paths, const std::string& split,
                             const std::filesystem::path& targets_path);
 
+// The numeric scene folder ids of `split_dir`, sorted; throws when it is not a folder.
+std::vector<int> SceneIdsOfSplit(const std::filesystem::path& split_dir);
+
 // bop19's valid GTs of one target image (Bop19ValidGts: per target object its inst_count GTs of
 // highest visib_fract).
 std::vector<char> ValidTargetGts(const EvalTargetImage& image);

@@ -24,6 +24,9 @@
 namespace py = pybind11;
 
 namespace gtforge {
+
+void AddKeypointBindings(py::module_& m);  // tools/python/keypoint_bindings.cc
+
 namespace {
 
 template <typename T>
@@ -111,7 +114,9 @@ BopTrainingOptions MakeBopOptions(const std::filesystem::path& root, const std::
 
 PYBIND11_MODULE(gtforge, m) {
   using namespace gtforge;
-  m.doc() = "gtforge training core: ScanNet multi-view and BOP / SIXD datasets, the sampler, the ImVoxelNet, pose and fruxel encoders";
+  m.doc() = "gtforge training core: ScanNet multi-view and BOP / SIXD datasets, the sampler, the ImVoxelNet, pose and "
+            "fruxel encoders, keypoint targets and voting";
+  AddKeypointBindings(m);
 
   py::class_<ImVoxelDataset>(m, "ImVoxelDataset",
                              "ImVoxelNet samples from `gtforge scannet images` / mmdet3d posed_images folders.\n"
