@@ -2,6 +2,7 @@
 
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <opencv2/videoio/registry.hpp>
 
 #include <algorithm>
 #include <cctype>
@@ -34,16 +35,25 @@ bool IsImageFile(const fs::path& p) {
   return ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" || ext == ".tif" || ext == ".tiff";
 }
 
+// The backends that decode video files. CAP_ANY would also try GPHOTO2 (it enumerates every USB
+// device looking for a camera, slow and leaking in libgphoto2), V4L2 (devices) and CV_IMAGES (file
+// name patterns), none of which reads a video file.
+bool IsVideoFileBackend(cv::VideoCaptureAPIs backend) {
+  return backend == cv::CAP_FFMPEG || backend == cv::CAP_GSTREAMER || backend == cv::CAP_INTEL_MFX ||
+         backend == cv::CAP_OPENCV_MJPEG;
+}
+
 void OpenVideo(cv::VideoCapture& video, const fs::path& path) {
   QuietOpenCvLogging();  // GStreamer / FFmpeg backend warnings would leak onto stderr
-  bool opened = false;
-  try {
-    opened = video.open(path.string()) && video.isOpened();
-  } catch (const cv::Exception&) {
-    opened = false;
+  for (const cv::VideoCaptureAPIs backend : cv::videoio_registry::getStreamBackends()) {
+    if (!IsVideoFileBackend(backend)) continue;
+    try {
+      if (video.open(path.string(), backend) && video.isOpened()) return;
+    } catch (const cv::Exception&) {
+      // this backend cannot read it; the next may
+    }
   }
-  if (!opened)
-    throw std::runtime_error(path.string() + ": cannot open as a video (OpenCV found no decoder for it)");
+  throw std::runtime_error(path.string() + ": cannot open as a video (OpenCV found no decoder for it)");
 }
 
 }  // namespace
