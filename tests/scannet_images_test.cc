@@ -304,4 +304,27 @@ TEST(ScannetImages, BenchRunsOnASmallScan) {
 }
 
 }  // namespace
+// Sharded by scan index (issue 14): the merged shards are the unsharded run's folders, byte for
+// byte, for N = 1..3 (N = 3 leaves a shard without scans).
+TEST(ScannetImages, ShardsMergeIntoTheUnshardedRun) {
+  TempDir dir;
+  const SyntheticScan a = MakeScan(dir / "scans", "scene0001_00"), b = MakeScan(dir / "scans", "scene0002_00");
+  const std::string base = "scannet images " + Q(a.folder) + " " + Q(b.folder) + " -q -j 2 --frames 6 --seed 3 --depth -o ";
+  auto r = RunGtforge(base + Q(dir / "whole"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto whole = testing::Snapshot(dir / "whole");
+  for (int n : {1, 2, 3}) {
+    const fs::path out = dir / ("n" + std::to_string(n));
+    for (int i = n - 1; i >= 0; --i) {
+      r = RunGtforge(base + Q(out) + " --shard " + std::to_string(i) + "/" + std::to_string(n));
+      ASSERT_EQ(r.exit_code, 0) << r.output;
+    }
+    r = RunGtforge("merge -q " + Q(out));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(testing::Snapshot(out), whole) << "N=" << n;
+  }
+  r = RunGtforge(base + Q(dir / "n2") + " --shard 2/2");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+}
+
 }  // namespace gtforge

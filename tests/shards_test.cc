@@ -149,7 +149,7 @@ TEST(Shards, MergeRefusesMissingUnfinishedForeignAndStrayShards) {
   before = Snapshot(out);
   r = RunGtforge("merge " + Q(out));
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find("shard-0001-of-0003: rendered from another spec or other options"), std::string::npos)
+  EXPECT_NE(r.output.find("shard-0001-of-0003: written by another render job"), std::string::npos)
       << r.output;
   EXPECT_EQ(Snapshot(out), before);
   fs::remove_all(one);
@@ -188,10 +188,64 @@ TEST(Shards, MergeRefusesMissingUnfinishedForeignAndStrayShards) {
   EXPECT_EQ(RunGtforge(Render(a, dir / "x", "--shard 2/2")).exit_code, 2) << "I must be below N";
 }
 
+// render --fruxel: the --fruxel-* options are in the fingerprint, so shards whose volumes were
+// made with another grid are not merged into one dataset.
+TEST(Shards, MergeRefusesShardsWithOtherFruxelOptions) {
+  TempDir dir;
+  nlohmann::json spec = SmallSpec();
+  spec["scenes"] = 2;
+  spec["frames_per_scene"] = 1;
+  const fs::path a = WriteSpec(dir, spec, "a.json"), out = dir / "out";
+  ASSERT_EQ(RunGtforge(Render(a, out, "--shard 0/2 --fruxel --fruxel-slices 8")).exit_code, 0);
+  ASSERT_EQ(RunGtforge(Render(a, out, "--shard 1/2 --fruxel --fruxel-slices 16")).exit_code, 0);
+  const auto r = RunGtforge("merge " + Q(out));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("shard-0001-of-0002: written by another render job"), std::string::npos) << r.output;
+}
+
 // What `command` prints (stdout and stderr), through a file.
 std::string Shell(const std::string& command, const fs::path& log) {
   const int status = std::system((command + " > " + Q(log) + " 2>&1").c_str());
   return ReadFileBytes(log) + (status == 0 ? "" : "\n(exit status " + std::to_string(status) + ")");
+}
+
+// scannet export over a list of scans, sharded by scan index: merged, the files of the unsharded
+// run (N = 3 leaves a shard without scans); a shard made with other options is refused.
+TEST(Shards, ScannetExportShardsMergeIntoTheUnshardedExport) {
+  TempDir dir;
+  const fs::path samples = testing::SourceDir() / "samples" / "scannet";
+  const std::string scans = Q(samples / "scene0000_00") + " " + Q(samples / "scene0001_00");
+  auto Export = [&](const fs::path& out, const std::string& extra) {
+    return RunGtforge("scannet export " + scans + " -q -j 2 --layout both --max-points 4000 -o " + Q(out) + " " + extra);
+  };
+  auto r = Export(dir / "whole", "");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto whole = Snapshot(dir / "whole");
+  ASSERT_EQ(whole.size(), 21u) << "2 scans x 10 files + the manifest";
+  for (int n : {1, 2, 3}) {
+    const fs::path out = dir / ("n" + std::to_string(n));
+    for (int i = 0; i < n; ++i) {
+      r = Export(out, "--shard " + std::to_string(i) + "/" + std::to_string(n));
+      ASSERT_EQ(r.exit_code, 0) << r.output;
+      EXPECT_NE(r.output.find("shard " + std::to_string(i) + "/" + std::to_string(n) + " into"), std::string::npos)
+          << r.output;
+    }
+    r = RunGtforge("merge -q " + Q(out));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(Snapshot(out), whole) << "N=" << n;
+  }
+  const fs::path mixed = dir / "mixed";
+  ASSERT_EQ(Export(mixed, "--shard 0/2").exit_code, 0);
+  r = RunGtforge("scannet export " + scans + " -q --layout both --max-points 3000 -o " + Q(mixed) + " --shard 1/2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = RunGtforge("merge " + Q(mixed));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("shard-0001-of-0002: written by another scannet export job"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--max-points 4000 --seed 0 -o '" + mixed.string() + "' --shard 1/2 --overwrite"),
+            std::string::npos)
+      << "names the command that writes the shard again: " << r.output;
+  r = RunGtforge("merge " + Q(dir / "n9"));
+  EXPECT_EQ(r.exit_code, 1);
 }
 
 TEST(Shards, SlurmDryRunWritesAnArrayAndADependentMergeScript) {

@@ -121,6 +121,7 @@ void AddRenderCommand(CLI::App& app, int& exit_code) {
     o.overwrite = args->overwrite;
     o.rgb_format = args->rgb_format == "jpg" ? RgbFormat::kJpg : RgbFormat::kPng;
     o.stop_after_frames = args->stop_after;
+    if (args->fruxel) o.fingerprint_extra = FruxelOptionsText(fo);
     if (!args->shard.empty()) {
       try {
         o.shard = ParseShard(args->shard);

@@ -9,6 +9,7 @@
 #include "tools/cli/scannet_scan_list.h"
 #include "tools/pipelines/scannet_export.h"
 #include "tools/pipelines/scannet_labels.h"
+#include "tools/pipelines/slurm_jobs.h"
 
 namespace gtforge {
 namespace fs = std::filesystem;
@@ -35,10 +36,12 @@ void AddScannetCommand(CLI::App& app, int& exit_code) {
       "Example:\n"
       "  gtforge scannet export samples/scannet/scene0000_00 -o out/scannet --layout both\n"
       "  gtforge scannet export --scans-root /data/scannet/scans --split scannetv2_val.txt -o out/val\n"
+      "  gtforge scannet export --scans-root /data/scannet/scans --split scannetv2_train.txt -o out/train --shard 3/8\n"
+      "  gtforge merge out/train     # after shards 0..7\n"
       "Exit codes: 0 ok, 1 bad input (nothing is written), 2 usage error.");
   struct Args {
     ScannetScanArgs scans;
-    std::string output, layout = "votenet", labels;
+    std::string output, layout = "votenet", labels, shard;
     long long max_points = 0;
     uint64_t seed = 0;
     int threads = DefaultThreadCount();
@@ -56,10 +59,18 @@ void AddScannetCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--seed", args->seed, "seed of the --max-points subset");
   cmd->add_option("-j,--threads", args->threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
   cmd->add_flag("--overwrite", args->overwrite, "replace output files gtforge wrote");
+  AddScannetShardOption(cmd, args->shard);
   cmd->add_flag("-q,--quiet", args->quiet, "no progress");
   cmd->callback([args, &exit_code] {
     const Args& a = *args;
     ScannetExportOptions o;
+    if (!a.shard.empty()) {
+      o.shard = ParseShard(a.shard);
+      o.rerun_command = "gtforge scannet export " + ScannetScanArgsText(a.scans) + " --layout " + a.layout;
+      if (!a.labels.empty()) o.rerun_command += " --labels " + ShellQuoted(a.labels);
+      if (a.max_points > 0)
+        o.rerun_command += " --max-points " + std::to_string(a.max_points) + " --seed " + std::to_string(a.seed);
+    }
     o.scans = ResolveScannetScans("scannet export", a.scans);
     o.output = a.output;
     o.layout = a.layout == "both" ? ScannetExportLayout::kBoth
@@ -84,9 +95,11 @@ void AddScannetCommand(CLI::App& app, int& exit_code) {
         ++skipped_total;
       }
     }
+    const std::string into = o.shard ? "shard " + ShardText(*o.shard) + " into " + ShardFolder(o.output, *o.shard).string()
+                                        : a.output;
     std::printf("wrote %s (%s): %zu scan(s), %zu vertices (%zu written), %zu box(es) of the 18 classes; "
                 "%zu object(s) skipped\n",
-                a.output.c_str(), a.layout.c_str(), results.size(), vertices, written, boxes, skipped_total);
+                into.c_str(), a.layout.c_str(), results.size(), vertices, written, boxes, skipped_total);
     for (const auto& [reason, labels] : skipped) {
       int count = 0;
       for (const auto& kv : labels) count += kv.second;

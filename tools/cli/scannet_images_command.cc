@@ -35,10 +35,11 @@ void AddScannetImagesCommand(CLI::App& scannet, int& exit_code) {
       "Example:\n"
       "  gtforge scannet images /data/scannet/scans/scene0000_00 -o posed_images --frames 300 --seed 0\n"
       "  gtforge scannet images --scans-root /data/scannet/scans --split scannetv2_val.txt -o posed_images --every 20\n"
+      "  gtforge scannet images --scans-root /data/scannet/scans --split scannetv2_train.txt -o posed --shard 0/4\n"
       "Exit codes: 0 ok, 1 bad input (nothing is written), 2 usage error.");
   struct Args {
     ScannetScanArgs scans;
-    std::string output;
+    std::string output, shard;
     ScannetFrameRule rule;
     bool depth = false, overwrite = false, quiet = false, decode_jpeg = false;
     int threads = DefaultThreadCount();
@@ -58,10 +59,19 @@ void AddScannetImagesCommand(CLI::App& scannet, int& exit_code) {
   cmd->add_flag("--depth", args->depth, "also write {i:05d}.png depth (uint16, depth_shift units)");
   cmd->add_option("-j,--threads", args->threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
   cmd->add_flag("--overwrite", args->overwrite, "replace scene folders gtforge wrote");
+  AddScannetShardOption(cmd, args->shard);
   cmd->add_flag("-q,--quiet", args->quiet, "no progress");
   cmd->callback([args, &exit_code] {
     const Args& a = *args;
     ScannetImagesOptions o;
+    if (!a.shard.empty()) {
+      o.shard = ParseShard(a.shard);
+      o.rerun_command = "gtforge scannet images " + ScannetScanArgsText(a.scans) +
+                        (a.rule.every > 0 ? " --every " + std::to_string(a.rule.every)
+                                          : " --frames " + std::to_string(a.rule.frames) + " --seed " +
+                                                std::to_string(a.rule.seed)) +
+                        (a.depth ? " --depth" : "") + (a.decode_jpeg ? " --decode-jpeg" : "");
+    }
     o.scans = ResolveScannetScans("scannet images", a.scans);
     o.output = a.output;
     o.rule = a.rule;
@@ -78,8 +88,10 @@ void AddScannetImagesCommand(CLI::App& scannet, int& exit_code) {
       invalid += p.invalid_poses;
       images += p.images;
     }
+    const std::string written = o.shard ? "shard " + ShardText(*o.shard) + " into " + ShardFolder(o.output, *o.shard).string()
+                                        : a.output;
     std::printf("wrote %s: %zu scene(s), %zu image(s)%s; %llu frame(s) with invalid poses dropped\n",
-                a.output.c_str(), scenes.size(), images, a.depth ? " with depth" : "",
+                written.c_str(), scenes.size(), images, a.depth ? " with depth" : "",
                 static_cast<unsigned long long>(invalid));
     for (const ScannetImagesScene& p : scenes)
       if (p.invalid_poses > 0)

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "formats/scannet_io.h"
+#include "tools/pipelines/slurm_jobs.h"
 #include "tools/pipelines/usage_error.h"
 
 namespace gtforge {
@@ -36,6 +37,21 @@ std::vector<ScannetScanFolder> ResolveScannetScans(const std::string& command, c
   for (const ScannetScanFolder& s : out)
     if (!seen.insert(s.scene).second) throw std::runtime_error("scene " + s.scene + " is given twice");
   return out;
+}
+
+std::string ScannetScanArgsText(const ScannetScanArgs& args) {
+  if (!args.scans_root.empty())
+    return "--scans-root " + ShellQuoted(args.scans_root) + " --split " + ShellQuoted(args.split);
+  std::string text;
+  for (const std::string& s : args.scans) text += (text.empty() ? "" : " ") + ShellQuoted(s);
+  return text;
+}
+
+void AddScannetShardOption(CLI::App* cmd, std::string& shard) {
+  cmd->add_option("--shard", shard,
+                  "I/N: only the scans at indices i mod N == I of the list (in its order), into "
+                  "OUT/shards/shard-IIII-of-NNNN/; once all N are done, `gtforge merge OUT` makes them the files the "
+                  "unsharded run writes, byte for byte (for a Slurm job array: --shard $SLURM_ARRAY_TASK_ID/N)");
 }
 
 }  // namespace gtforge

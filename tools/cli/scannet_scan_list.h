@@ -24,4 +24,11 @@ void AddScannetScanOptions(CLI::App* cmd, ScannetScanArgs& args);
 // names or a scene given twice.
 std::vector<ScannetScanFolder> ResolveScannetScans(const std::string& command, const ScannetScanArgs& args);
 
+// The scan arguments as one would type them again (shell-quoted), for a shard's re-run command.
+std::string ScannetScanArgsText(const ScannetScanArgs& args);
+
+// Adds --shard I/N: this task takes the scans at indices i mod N == I of the list given, writing
+// OUT/shards/shard-IIII-of-NNNN/ for `gtforge merge OUT`.
+void AddScannetShardOption(CLI::App* cmd, std::string& shard);
+
 }  // namespace gtforge

@@ -50,9 +50,8 @@ Image8 ToRgb(const Image8& img) {
 std::string RunFingerprint(const SceneSpec& spec, const GeneratorOptions& o) {
   std::string s = ReadFileBytes(spec.source);
   s += "|layout=" + std::to_string(static_cast<int>(o.layout)) + "|rgb=" + RgbExtension(o.rgb_format);
-  uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a: the same on every build, unlike std::hash
-  for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ull;
-  return std::to_string(h);
+  if (!o.fingerprint_extra.empty()) s += "|" + o.fingerprint_extra;
+  return JobFingerprint(s);
 }
 
 }  // namespace
@@ -269,10 +268,18 @@ GenerationSummary DatasetGenerator::Run(const GeneratorOptions& o, ProgressRepor
   }
   WriteDatasetFiles(paths, BopCamera{spec_.camera, spec_.depth_scale}, infos, targets);
   fs::remove_all(partial);
-  if (o.shard)
-    WriteShardRecord(out.path(), {o.shard->index, o.shard->count, RunFingerprint(spec_, o), spec_.source,
-                                  o.layout == DatasetLayout::kSixd ? "sixd" : "bop", RgbExtension(o.rgb_format),
-                                  spec_.num_scenes, scene_ids});
+  if (o.shard) {
+    ShardRecord record;
+    record.index = o.shard->index;
+    record.count = o.shard->count;
+    record.fingerprint = RunFingerprint(spec_, o);
+    record.spec = spec_.source;
+    record.layout = o.layout == DatasetLayout::kSixd ? "sixd" : "bop";
+    record.rgb_format = RgbExtension(o.rgb_format);
+    record.num_scenes = spec_.num_scenes;
+    record.scenes = scene_ids;
+    WriteShardRecord(out.path(), record);
+  }
   if (o.before_commit) o.before_commit(out.path());
   out.Commit();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

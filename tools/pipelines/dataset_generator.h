@@ -45,6 +45,9 @@ struct GeneratorOptions {
   // Render only this shard's scenes into ShardFolder(output, shard) (tools/pipelines/shards.h);
   // `gtforge merge` joins the shards into `output`.
   std::optional<Shard> shard;
+  // Options beyond spec, layout and rgb format that shape the output (render --fruxel's), in the
+  // fingerprint that --resume and merge compare.
+  std::string fingerprint_extra;
   // Runs on the complete dataset in its staging folder, before it replaces `output` (the
   // render --fruxel pass): a failure there leaves the previous output untouched.
   std::function<void(const std::filesystem::path& staged_dataset)> before_commit;

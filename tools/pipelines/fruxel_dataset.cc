@@ -119,6 +119,18 @@ std::string OccupancyBytes(const FruxelVolume& v) {
 
 }  // namespace
 
+std::string FruxelOptionsText(const FruxelDatasetOptions& o) {
+  char text[320];
+  std::snprintf(text, sizeof text,
+                "fruxel near=%.17g far=%.17g slices=%d downsample=%d rule=%d z_test=%d samples=%d fraction=%d "
+                "labels=%s scenes=%d zgan=%d npz=%d open_mesh_drop=%d",
+                o.z_near, o.z_far, o.slices, o.downsample, static_cast<int>(o.slicer.rule),
+                static_cast<int>(o.slicer.z_test), o.slicer.samples, o.slicer.store_fraction ? 1 : 0,
+                LabelsName(o.slicer.labels), o.scene_output ? 1 : 0, o.zgan_dir.empty() ? 0 : 1, o.npz ? 1 : 0,
+                o.open_mesh_drop ? 1 : 0);
+  return text;
+}
+
 const char* LabelsName(FruxelLabels labels) {
   switch (labels) {
     case FruxelLabels::kOccupancy: return "occupancy";

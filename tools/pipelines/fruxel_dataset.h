@@ -68,4 +68,8 @@ void CheckFruxelPassOfRender(const FruxelDatasetOptions& options, const DatasetG
 // The parameter names used on the command line and in scene_fruxel.json.
 const char* LabelsName(FruxelLabels labels);
 
+// Every option that shapes the volumes and files, as one line (for render --fruxel's fingerprint:
+// --resume and merge must not join volumes made with other parameters).
+std::string FruxelOptionsText(const FruxelDatasetOptions& options);
+
 }  // namespace gtforge

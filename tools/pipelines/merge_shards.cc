@@ -29,11 +29,17 @@ struct FoundShard {
 };
 
 std::string RerunCommand(const ShardRecord& r, const fs::path& output, int index, bool resume) {
-  std::string cmd = "gtforge render '" + r.spec + "' -o '" + output.string() + "' --shard " +
-                    ShardText({index, r.count});
+  const std::string where = " -o '" + output.string() + "' --shard " + ShardText({index, r.count});
+  if (r.job != kRenderJob) return r.command + where;
+  std::string cmd = "gtforge render '" + r.spec + "'" + where;
   if (r.layout != "bop") cmd += " --layout " + r.layout;
   if (r.rgb_format != "png") cmd += " --rgb-format " + r.rgb_format;
   return cmd + (resume ? " --resume" : "");
+}
+
+// What made a shard, for messages: the spec and options of a render, else the command.
+std::string Origin(const ShardRecord& r) {
+  return r.job == kRenderJob ? r.spec + ", " + r.layout + ", " + r.rgb_format : r.command;
 }
 
 bool IsPartialOf(const fs::path& shards_dir, Shard s) {
@@ -45,7 +51,8 @@ std::vector<FoundShard> FindShards(const fs::path& output) {
   const fs::path dir = output / kShardsDir;
   if (!fs::is_directory(dir))
     throw std::runtime_error(output.string() + ": no " + kShardsDir + "/ folder, so nothing to merge (write shards with "
-                             "`gtforge render SPEC -o " + output.string() + " --shard I/N` first)");
+                             "`gtforge render SPEC -o " + output.string() + " --shard I/N` (or scannet export / images "
+                             "--shard I/N) first)");
   std::vector<FoundShard> found;
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
@@ -92,12 +99,12 @@ void CheckComplete(const fs::path& output, const std::vector<FoundShard>& found)
       throw std::runtime_error(f.folder.string() + ": a shard of " + std::to_string(r.count) + ", but " +
                                found.front().folder.string() + " is one of " + std::to_string(first.count) +
                                ": shards of two different runs (remove the stale ones)");
-    if (r.fingerprint != first.fingerprint || r.num_scenes != first.num_scenes || r.layout != first.layout ||
-        r.rgb_format != first.rgb_format)
-      throw std::runtime_error(f.folder.string() + ": rendered from another spec or other options (" + r.spec + ", " +
-                               r.layout + ", " + r.rgb_format + ") than " + found.front().folder.string() + " (" +
-                               first.spec + ", " + first.layout + ", " + first.rgb_format +
-                               "): re-render it with " + RerunCommand(first, output, r.index, false) + " --overwrite");
+    if (r.job != first.job || r.fingerprint != first.fingerprint || r.num_scenes != first.num_scenes ||
+        r.layout != first.layout || r.rgb_format != first.rgb_format)
+      throw std::runtime_error(f.folder.string() + ": written by another " + r.job + " job (" + Origin(r) +
+                               ", other inputs or options) than " + found.front().folder.string() + " (" +
+                               Origin(first) + "): write it again with " + RerunCommand(first, output, r.index, false) +
+                               " --overwrite");
   }
   std::string missing;
   std::string fix;
@@ -136,8 +143,9 @@ MergeSummary MergeShards(const fs::path& output, ProgressReporter& reporter) {
   const std::vector<FoundShard> shards = FindShards(output);
   CheckComplete(output, shards);
   const ShardRecord& job = shards.front().record;
+  // A render's test targets list every shard's scenes: the one file merged by content.
   const DatasetPaths any(fs::path(), job.layout == "sixd" ? DatasetLayout::kSixd : DatasetLayout::kBop);
-  const std::string targets_name = any.TestTargetsPath().generic_string();
+  const std::string targets_name = job.job == kRenderJob ? any.TestTargetsPath().generic_string() : "";
   // Every file under OUT is a shard's, and so gtforge's: say so in OUT's manifest, which lets
   // the merged dataset replace OUT under the output policy (DESIGN.md §2).
   std::set<std::string> all;

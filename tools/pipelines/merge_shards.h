@@ -1,5 +1,5 @@
-// `gtforge merge OUT`: the shards of a sharded render (tools/pipelines/shards.h) joined into the
-// dataset the unsharded run writes, byte for byte.
+// `gtforge merge OUT`: the shards of a sharded job (render, scannet export, scannet images;
+// tools/pipelines/shards.h) joined into the output the unsharded run writes, byte for byte.
 //
 // Checks first, writing nothing: OUT holds only shards/; every shard 0..N-1 finished (has its
 // .gtforge-shard.json) and holds exactly the files its manifest lists; all records name the same
@@ -9,7 +9,8 @@
 // from the shards (copied where the filesystem cannot link), dataset-wide files that every shard
 // writes (camera, models, models_info) must be byte-identical and are taken once, and
 // test_targets_bop19.json is the union of the shards' lists in (scene_id, im_id, obj_id) order,
-// the order of the unsharded run. The staged dataset replaces OUT in one rename; until then a
+// the order of the unsharded run (scannet shards hold per-scene files only, so their merge is
+// the union). The staged dataset replaces OUT in one rename; until then a
 // failure leaves the shards as they were.
 #pragma once
 

@@ -1,5 +1,6 @@
 #include "tools/pipelines/scannet_export.h"
 
+#include <optional>
 #include <string>
 
 #include "formats/atomic_file.h"
@@ -20,13 +21,24 @@ std::string Npy(NpyDtype dtype, const std::vector<size_t>& shape, const std::vec
   return EncodeNpy(dtype, shape, v.empty() ? &dummy : v.data(), v.size() * sizeof(T));
 }
 
+// Everything that shapes the files: the scan list, the layout, the label map and the subset.
+std::string ExportFingerprint(const ScannetExportOptions& a) {
+  std::string s = "scannet export|layout=" + std::to_string(static_cast<int>(a.layout)) +
+                  "|labels=" + std::to_string(NameKey(ReadFileBytes(a.labels_tsv))) +
+                  "|max_points=" + std::to_string(a.max_points) + "|seed=" + std::to_string(a.seed) + "|scans=";
+  for (const ScannetScanFolder& scan : a.scans) s += scan.scene + ",";
+  return JobFingerprint(s);
+}
+
 }  // namespace
 
 std::vector<ScannetExportScan> RunScannetExport(const ScannetExportOptions& a, ProgressReporter& reporter) {
-  const std::vector<ScannetScanFolder>& jobs = a.scans;
+  const std::vector<ScannetScanFolder> jobs = a.shard ? ShardItems(a.scans, *a.shard) : a.scans;
   const ScannetLabelMap label_map = ReadScannetLabelMap(a.labels_tsv);
   const bool votenet = a.layout != ScannetExportLayout::kMmdet3d, mmdet3d = a.layout != ScannetExportLayout::kVotenet;
-  const fs::path out(a.output);
+  std::optional<ShardOutput> shard_out;
+  if (a.shard) shard_out.emplace(a.output, *a.shard, a.overwrite);
+  const fs::path out = shard_out ? shard_out->path() : a.output;
   const bool both = a.layout == ScannetExportLayout::kBoth;
   const fs::path vn_rel = both ? "votenet" : "", mm_rel = both ? "mmdet3d" : "";
   auto names = [&](const std::string& scene) {
@@ -109,6 +121,9 @@ std::vector<ScannetExportScan> RunScannetExport(const ScannetExportOptions& a, P
     });
     progress.Finish();
     staged.Commit();
+    if (shard_out)
+      shard_out->Commit(ListShardRecord("scannet export", *a.shard, static_cast<int>(a.scans.size()),
+                                        ExportFingerprint(a), a.rerun_command));
   }
   for (size_t i = 0; i < jobs.size(); ++i)
     if (!results[i].has_axis_align)

@@ -6,17 +6,21 @@
 //            _unaligned_bbox.npy, _aligned_bbox.npy (M,7 <f8), _axis_align_matrix.npy (4,4 <f8)
 //   both:    OUT/votenet/... and OUT/mmdet3d/...
 // Every scan is read and converted before anything is published (StagedParts: --overwrite
-// replaces only files gtforge wrote).
+// replaces only files gtforge wrote). With a shard I/N, only the scans at indices i mod N == I,
+// into OUT/shards/shard-IIII-of-NNNN/ with its record; `gtforge merge OUT` joins the shards into
+// the files of the unsharded run (tools/pipelines/shards.h).
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "formats/scannet_io.h"
 #include "libdata/scannet_boxes.h"
 #include "tools/pipelines/progress.h"
+#include "tools/pipelines/shards.h"
 
 namespace gtforge {
 
@@ -31,6 +35,8 @@ struct ScannetExportOptions {
   uint64_t seed = 0;                 // of that subset, drawn from (seed, scene)
   int threads = 1;
   bool overwrite = false;
+  std::optional<Shard> shard;
+  std::string rerun_command;  // with a shard: the command that re-runs one, without -o and --shard
 };
 
 struct ScannetExportScan {
@@ -39,7 +45,7 @@ struct ScannetExportScan {
   std::vector<ScannetSkippedObject> skipped;  // objects not boxed, with the reason
 };
 
-// One entry per scan, in the order given. Throws naming the file on bad input.
+// One entry per scan (of the shard), in the order given. Throws naming the file on bad input.
 std::vector<ScannetExportScan> RunScannetExport(const ScannetExportOptions& options,
                                                 ProgressReporter& progress = SilentProgress());
 

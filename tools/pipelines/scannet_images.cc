@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 
 #include "formats/atomic_file.h"
@@ -193,17 +194,27 @@ void ExportScene(const ScenePlan& plan, const ScannetFrameRule& rule, const fs::
   WriteFileAtomic(dir / "index.json", SceneIndex(plan, rule, depth).dump(1) + "\n");
 }
 
+// Everything that shapes the files: the scan list, the frame rule, depth.
+std::string ImagesFingerprint(const ScannetImagesOptions& a) {
+  std::string s = "scannet images|frames=" + std::to_string(a.rule.frames) + "|seed=" + std::to_string(a.rule.seed) +
+                  "|every=" + std::to_string(a.rule.every) + "|depth=" + std::to_string(a.depth) + "|scans=";
+  for (const ScannetScanFolder& scan : a.scans) s += scan.scene + ",";
+  return JobFingerprint(s);
+}
+
 }  // namespace
 
 std::vector<ScannetImagesScene> RunScannetImages(const ScannetImagesOptions& a, ProgressReporter& reporter) {
-  const std::vector<ScannetScanFolder>& scans = a.scans;
-  const fs::path& out = a.output;
+  const std::vector<ScannetScanFolder> scans = a.shard ? ShardItems(a.scans, *a.shard) : a.scans;
+  std::optional<ShardOutput> shard_out;
+  if (a.shard) shard_out.emplace(a.output, *a.shard, a.overwrite);
+  const fs::path out = shard_out ? shard_out->path() : a.output;
   // Every scene is staged and moved into place only when all succeeded: bad input leaves
   // nothing behind, --overwrite replaces only scene folders gtforge wrote.
   std::vector<fs::path> parts;
   for (const ScannetScanFolder& s : scans) parts.push_back(s.scene);
   StagedParts staged(out, parts, a.overwrite);
-  const int outer = std::min<int>(a.threads, static_cast<int>(scans.size()));
+  const int outer = std::max(1, std::min<int>(a.threads, static_cast<int>(scans.size())));
   const int inner = std::max(1, a.threads / outer);
 
   std::vector<ScenePlan> plans(scans.size());
@@ -218,6 +229,9 @@ std::vector<ScannetImagesScene> RunScannetImages(const ScannetImagesOptions& a, 
   });
   progress.Finish();
   staged.Commit();
+  if (shard_out)
+    shard_out->Commit(ListShardRecord("scannet images", *a.shard, static_cast<int>(a.scans.size()),
+                                      ImagesFingerprint(a), a.rerun_command));
   std::vector<ScannetImagesScene> result;
   for (const ScenePlan& p : plans) {
     result.push_back({p.scan.scene, p.header.num_frames, p.invalid_poses, p.chosen.size(), p.axis_align_note});

@@ -9,11 +9,13 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "formats/scannet_io.h"
 #include "tools/pipelines/progress.h"
+#include "tools/pipelines/shards.h"
 
 namespace gtforge {
 
@@ -35,6 +37,8 @@ struct ScannetImagesOptions {
   bool decode_jpeg = false;
   int threads = 1;
   bool overwrite = false;
+  std::optional<Shard> shard;
+  std::string rerun_command;  // with a shard: the command that re-runs one, without -o and --shard
 };
 
 struct ScannetImagesScene {

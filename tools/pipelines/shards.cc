@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "formats/output_folder.h"
+#include "libdata/random.h"
 #include "tools/pipelines/usage_error.h"
 
 namespace gtforge {
@@ -64,9 +64,32 @@ void CheckShardRoot(const fs::path& output) {
     const std::string name = e.path().filename().string();
     if ((name == kShardsDir && e.is_directory()) || name == kManifestName) continue;
     throw std::runtime_error(output.string() + ": holds " + e.path().string() +
-                             ", so it is not a folder of shards (a sharded render writes OUT/" + kShardsDir +
-                             "/ only, and `gtforge merge OUT` turns it into the dataset); name a new folder");
+                             ", so it is not a folder of shards (a sharded job writes OUT/" + kShardsDir +
+                             "/ only, and `gtforge merge OUT` turns it into the output); name a new folder");
   }
+}
+
+ShardRecord ListShardRecord(const std::string& job, Shard shard, int num_items, std::string fingerprint,
+                            std::string command) {
+  ShardRecord r;
+  r.job = job;
+  r.index = shard.index;
+  r.count = shard.count;
+  r.fingerprint = std::move(fingerprint);
+  r.command = std::move(command);
+  r.num_scenes = num_items;
+  r.scenes = ShardScenes(num_items, shard);
+  return r;
+}
+
+std::string JobFingerprint(std::string_view canonical) { return std::to_string(NameKey(canonical)); }
+
+ShardOutput::ShardOutput(const fs::path& output, Shard shard, bool overwrite)
+    : folder_(PrepareShardFolder(output, shard), {overwrite}) {}
+
+void ShardOutput::Commit(const ShardRecord& record) {
+  WriteShardRecord(folder_.path(), record);
+  folder_.Commit();
 }
 
 fs::path PrepareShardFolder(const fs::path& output, Shard shard) {

@@ -15,7 +15,11 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
+
+#include "formats/output_folder.h"
+#include "formats/shard_record.h"
 
 namespace gtforge {
 
@@ -44,5 +48,33 @@ std::filesystem::path PrepareShardFolder(const std::filesystem::path& output, Sh
 
 // Throws std::runtime_error unless `output` holds only shards/ and gtforge's manifest.
 void CheckShardRoot(const std::filesystem::path& output);
+
+// Jobs over a list of items (scannet export / images over a split's scans): shard I of N takes
+// the items at the indices i mod N == I, in the order given.
+template <typename T>
+std::vector<T> ShardItems(const std::vector<T>& items, Shard shard) {
+  std::vector<T> mine;
+  for (int i : ShardScenes(static_cast<int>(items.size()), shard)) mine.push_back(items[i]);
+  return mine;
+}
+
+// The record of `shard` of a job over `num_items` items (scannet export / images).
+ShardRecord ListShardRecord(const std::string& job, Shard shard, int num_items, std::string fingerprint,
+                            std::string command);
+
+// A stable digest (FNV-1a, the same on every build) of the text that determines a job's output.
+std::string JobFingerprint(std::string_view canonical);
+
+// The folder of one shard of such a job, OUT/shards/shard-IIII-of-NNNN/, staged whole beside
+// it (so merge never sees a shard cut short) and swapped in with its record by Commit.
+class ShardOutput {
+ public:
+  ShardOutput(const std::filesystem::path& output, Shard shard, bool overwrite);
+  const std::filesystem::path& path() const { return folder_.path(); }  // write the shard's files here
+  void Commit(const ShardRecord& record);
+
+ private:
+  StagedFolder folder_;
+};
 
 }  // namespace gtforge
