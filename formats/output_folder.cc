@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <stdio.h>  // renameat2
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -267,7 +268,29 @@ StagedParts::~StagedParts() {
   if (created_root_ && fs::is_empty(root_, ec)) fs::remove(root_, ec);
 }
 
+namespace {
+
+// An exclusive flock on a folder for the life of the object: the tasks of a sharded job that
+// publish disjoint parts into one folder at once (fruxel --shard) take turns at its manifest.
+class FolderLock {
+ public:
+  explicit FolderLock(const fs::path& folder) : fd_(open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)) {
+    if (fd_ < 0 || flock(fd_, LOCK_EX) != 0)
+      throw std::runtime_error(folder.string() + ": cannot lock the folder to update its manifest: " +
+                               std::strerror(errno));
+  }
+  ~FolderLock() { close(fd_); }  // releases the lock
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_;
+};
+
+}  // namespace
+
 void StagedParts::Commit() {
+  const FolderLock lock(root_);  // read-modify-write of the manifest
   std::set<std::string> manifest = ReadManifest(root_);
   for (const fs::path& part : parts_) {
     const fs::path staged = staging_ / part, target = root_ / part;

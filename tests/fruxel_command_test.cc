@@ -81,6 +81,34 @@ TEST(FruxelCommandTest, WritesSceneFilesAndZganLayout) {
   EXPECT_EQ(std::system(py.c_str()), 0);
 }
 
+// --shard I/N (issue 14): N tasks started at once on one dataset, each writing the scene folders
+// i mod N == I and taking turns at the manifest, leave the files of the unsharded run.
+TEST(FruxelCommandTest, ConcurrentShardsLeaveTheUnshardedRunsFiles) {
+  TempDir dir;
+  for (const char* copy : {"whole", "sharded"}) {
+    const fs::path root = dir / copy;
+    WriteDataset(root, MakeUvSphere(0.05f, 12, 24));
+    for (const char* scene : {"000001", "000002", "000003"})
+      fs::copy(root / "train" / "000000", root / "train" / scene, fs::copy_options::recursive);
+  }
+  const std::string opts = " --slices 16 --downsample 8 --labels instance -q -j 1";
+  auto r = RunGtforge("fruxel " + Q(dir / "whole") + opts);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::string tasks;
+  for (int i = 0; i < 3; ++i)
+    tasks += Q(testing::GtforgeBinary()) + " fruxel " + Q(dir / "sharded") + opts + " --shard " + std::to_string(i) +
+             "/3 & ";
+  ASSERT_EQ(std::system(("(" + tasks + "wait) > " + Q(dir / "log") + " 2>&1").c_str()), 0);
+  const std::string log = ReadFileBytes(dir / "log");
+  EXPECT_EQ(log.find("error"), std::string::npos) << log;
+  EXPECT_NE(log.find("fruxel, shard 2/3: 1 scene(s)"), std::string::npos) << log;
+  EXPECT_EQ(testing::Snapshot(dir / "sharded"), testing::Snapshot(dir / "whole"));
+  EXPECT_TRUE(fs::exists(dir / "sharded" / "train" / "000003" / "fruxel" / "000001.npy"));
+  r = RunGtforge("fruxel " + Q(dir / "sharded") + opts + " --shard 0/2 --zgan " + Q(dir / "z"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("not with --shard"), std::string::npos) << r.output;
+}
+
 TEST(FruxelCommandTest, BadParametersAndExistingOutputWriteNothing) {
   TempDir dir;
   WriteDataset(dir.path(), MakeUvSphere(0.05f, 24, 48));

@@ -168,7 +168,11 @@ FruxelDatasetSummary RunFruxelDataset(const FruxelDatasetOptions& o, ProgressRep
   const DatasetPaths paths(o.dataset, DatasetLayout::kBop);
   const BopCamera camera = ReadBopCamera(paths.CameraPath());
   CheckFruxelDatasetOptions(o, camera.camera);
+  if (o.shard && !o.zgan_dir.empty())
+    throw UsageError("fruxel: --zgan writes one folder for the whole dataset, so not with --shard (run it unsharded, "
+                     "or --zgan alone once the shards are done)");
   std::vector<SceneJob> jobs = FindScenes(o, camera.camera);
+  if (o.shard) jobs = ShardItems(jobs, *o.shard);
 
   // Models used by any frame, checked for closure.
   std::map<int, int> mesh_of_obj;

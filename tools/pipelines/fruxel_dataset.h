@@ -19,11 +19,13 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "render/fruxel_slicer.h"
 #include "tools/pipelines/dataset_generator.h"
 #include "tools/pipelines/progress.h"
+#include "tools/pipelines/shards.h"
 
 namespace gtforge {
 
@@ -37,6 +39,10 @@ struct FruxelDatasetOptions {
   bool overwrite = false;
   bool open_mesh_drop = false;        // slice open meshes anyway (unclosed intervals dropped)
   bool npz = false;                   // scene output as .npz (deflate) instead of .npy
+  // Only the scenes at indices i mod N == I of the sorted ({split}, {scene}) list. Tasks of one
+  // job write disjoint scene folders of the same dataset and take turns at its manifest, so the
+  // dataset after all N is the unsharded run's; no merge step. Not with a Z-GAN folder.
+  std::optional<Shard> shard;
 };
 
 struct FruxelDatasetSummary {
