@@ -316,7 +316,7 @@ LightSpec ParseLight(const Node& l) {
 
 void ParseRender(const Node& n, const fs::path& base_dir, RenderSpec& r) {
   const std::vector<std::string> path_keys = {"spp", "max_bounces", "exposure", "clamp", "denoise",
-                                              "environment"};
+                                              "environment", "lens", "sensor_noise"};
   std::vector<std::string> keys = {"mode", "supersample", "normals", "depth_exr"};
   keys.insert(keys.end(), path_keys.begin(), path_keys.end());
   n.Object(keys);
@@ -340,6 +340,20 @@ void ParseRender(const Node& n, const fs::path& base_dir, RenderSpec& r) {
   if (n.Has("exposure")) r.exposure = n["exposure"].InRange(-20, 20);
   if (n.Has("clamp")) r.clamp = n["clamp"].InRange(0, kMaxIntensity);
   if (n.Has("denoise")) r.denoise = n["denoise"].Bool();
+  if (n.Has("lens")) {  // both keys: a lens without a focus is not a choice anyone makes
+    const Node l = n["lens"];
+    l.Object({"aperture_radius", "focus_distance"});
+    l.Require("aperture_radius");
+    l.Require("focus_distance");
+    r.lens_radius = l["aperture_radius"].Double(0, 1, false, true);
+    r.focus_distance = l["focus_distance"].Double(0, 1e4, true, true);
+  }
+  if (n.Has("sensor_noise")) {
+    const Node sn = n["sensor_noise"];
+    sn.Object({"read", "shot"});
+    if (sn.Has("read")) r.noise_read = sn["read"].Double(0, 1, false, false);
+    if (sn.Has("shot")) r.noise_shot = sn["shot"].Double(0, 1, false, false);
+  }
   if (n.Has("environment")) {
     const Node e = n["environment"];
     e.Object({"color", "map", "intensity", "rotation_deg"});

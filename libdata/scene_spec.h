@@ -114,6 +114,10 @@ struct RenderSpec {
   double clamp = 10;       // path: max radiance of one indirect sample (0 = off), as Cycles
   bool denoise = false;    // path: edge-aware a-trous filter (rgb_noisy/ keeps the raw image)
   EnvironmentSpec environment;
+  double lens_radius = 0;      // path: thin lens (depth of field) when > 0, metres
+  double focus_distance = 1;   // path: camera depth that stays sharp, metres
+  double noise_read = 0;       // path: sensor noise, render/sensor_noise.h (0 = off)
+  double noise_shot = 0;
   int supersample = 1;     // S x S RGB samples per pixel (depth/masks: always the centre ray)
   bool normals = false;    // also write camera-frame normals
   bool depth_exr = false;  // also write float32 EXR depth in metres

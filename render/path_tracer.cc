@@ -164,6 +164,8 @@ PathTraceResult PathTraceFrame(const RayScene& scene, const PinholeCamera& camer
   camera.Check();
   CheckCameraRays(camera, cam_from_world, -0.5, camera.width - 0.5, -0.5, camera.height - 0.5);
   if (opt.spp < 1) throw std::invalid_argument("path tracer: spp must be >= 1, got " + std::to_string(opt.spp));
+  if (!(opt.lens_radius >= 0 && opt.lens_radius < 1e3f && opt.focus_distance > 0 && opt.focus_distance < 1e6f))
+    throw std::invalid_argument("path tracer: thin lens: lens_radius in [0, 1000) m and focus_distance in (0, 1e6) m");
   const std::vector<InstanceMaterial> mesh_materials = opt.materials.empty() ? MeshMaterials(scene) : opt.materials;
   if (mesh_materials.size() != scene.instances().size())
     throw std::invalid_argument("path tracer: " + std::to_string(mesh_materials.size()) + " materials for " +
@@ -192,9 +194,16 @@ PathTraceResult PathTraceFrame(const RayScene& scene, const PinholeCamera& camer
         FirstHit first, first_sum;
         for (int s = 0; s < opt.spp; ++s) {
           const double u = x + Uniform01(rng) - 0.5, v = y + Uniform01(rng) - 0.5;
-          const Eigen::Vector3f d = wc.Direction(u, v);
+          Eigen::Vector3f o = wc.origin, d = wc.Direction(u, v);
+          if (opt.lens_radius > 0) {  // d has camera-frame z 1, so t stays camera depth
+            const float u1 = Uniform01(rng), u2 = Uniform01(rng);
+            const Eigen::Vector2f lens = opt.lens_radius * SampleConcentricDisk(u1, u2);
+            const Eigen::Vector3f offset = wc.world_from_cam * Eigen::Vector3f(lens.x(), lens.y(), 0);
+            o += offset;
+            d -= offset / opt.focus_distance;
+          }
           bool missed = false;
-          Eigen::Vector3f c = tracer.Trace(wc.origin, d, rng, rays, &missed, opt.aovs ? &first : nullptr);
+          Eigen::Vector3f c = tracer.Trace(o, d, rng, rays, &missed, opt.aovs ? &first : nullptr);
           if (missed) c = tracer.Background(camera, u, v, d);
           if (!c.allFinite()) c.setZero();
           sum += c;

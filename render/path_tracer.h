@@ -47,6 +47,13 @@ struct PathTraceOptions {
   Eigen::Vector3f background{0, 0, 0};
   bool environment_visible = false;
   bool aovs = false;              // also fill albedo/normal (first hit) for the denoiser
+  // Thin lens (depth of field) when lens_radius > 0: camera rays start on a disk of this radius
+  // (metres) around the centre of projection, in the image plane, and pass through the point
+  // the pinhole ray meets at camera depth focus_distance (metres), which stays sharp. The
+  // blur radius of a point at depth z is fx * lens_radius * |1/z - 1/focus_distance| pixels.
+  // A lens of focal length F at f-number N has lens_radius = F / (2 N).
+  float lens_radius = 0;
+  float focus_distance = 1;
 };
 
 struct PathTraceResult {

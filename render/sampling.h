@@ -32,8 +32,8 @@ struct Frame {
   Eigen::Vector3f FromLocal(const Eigen::Vector3f& v) const { return v.x() * t + v.y() * b + v.z() * n; }
 };
 
-// Cosine-weighted direction on the +z hemisphere (Malley: concentric disk lifted), pdf cos/pi.
-inline Eigen::Vector3f SampleCosineHemisphere(float u1, float u2) {
+// Uniform point on the unit disk (Shirley-Chiu concentric mapping of [0, 1)^2).
+inline Eigen::Vector2f SampleConcentricDisk(float u1, float u2) {
   const float a = 2 * u1 - 1, b = 2 * u2 - 1;
   float r = 0, phi = 0;
   if (a != 0 || b != 0) {
@@ -45,7 +45,13 @@ inline Eigen::Vector3f SampleCosineHemisphere(float u1, float u2) {
       phi = kPi / 2 - kPi / 4 * (a / b);
     }
   }
-  const float x = r * std::cos(phi), y = r * std::sin(phi);
+  return {r * std::cos(phi), r * std::sin(phi)};
+}
+
+// Cosine-weighted direction on the +z hemisphere (Malley: concentric disk lifted), pdf cos/pi.
+inline Eigen::Vector3f SampleCosineHemisphere(float u1, float u2) {
+  const Eigen::Vector2f p = SampleConcentricDisk(u1, u2);
+  const float x = p.x(), y = p.y();
   return {x, y, std::sqrt(std::max(0.0f, 1 - x * x - y * y))};
 }
 

@@ -35,7 +35,13 @@ TEST(PathRenderSpec, ParsesModeLightsEnvironmentAndMaterials) {
       "cone_deg": 20, "falloff_deg": 4, "intensity": 3, "color": [1, 0.5, 0.25]},
       {"type": "quad", "size": [0.2, 0.4], "intensity": 5}])");
   j["models"][0]["material"] = {{"metallic", 1}, {"roughness_range", {0.1, 0.3}}, {"color_jitter", 0.2}};
+  j["render"]["lens"] = {{"aperture_radius", 0.004}, {"focus_distance", 0.75}};
+  j["render"]["sensor_noise"] = {{"read", 0.002}, {"shot", 0.01}};
   const SceneSpec s = Parse(j);
+  EXPECT_EQ(s.render.lens_radius, 0.004);
+  EXPECT_EQ(s.render.focus_distance, 0.75);
+  EXPECT_EQ(s.render.noise_read, 0.002);
+  EXPECT_EQ(s.render.noise_shot, 0.01);
   EXPECT_EQ(s.render.mode, RenderMode::kPath);
   EXPECT_EQ(s.render.spp, 4);
   EXPECT_EQ(s.render.max_bounces, 2);
@@ -63,6 +69,12 @@ TEST(PathRenderSpec, ErrorsNameTheKey) {
   EXPECT_TRUE(has(error([](json& j) { j["render"]["mode"] = "pbr"; }), "render.mode: unknown render mode \"pbr\""));
   EXPECT_TRUE(has(error([](json& j) { j["render"]["spp"] = 0; }), "render.spp: expected an integer in [1, 65536], got 0"));
   EXPECT_TRUE(has(error([](json& j) { j["render"]["supersample"] = 2; }), "render.supersample: is for mode fast"));
+  EXPECT_TRUE(has(error([](json& j) { j["render"]["lens"] = {{"aperture_radius", 0.01}}; }),
+                  "render.lens: missing required key \"focus_distance\""));
+  EXPECT_TRUE(has(error([](json& j) { j["render"]["lens"] = {{"aperture_radius", 0.01}, {"focus_distance", 0}}; }),
+                  "render.lens.focus_distance: must be in (0, 10000), got 0"));
+  EXPECT_TRUE(has(error([](json& j) { j["render"]["sensor_noise"] = {{"read", -1}}; }),
+                  "render.sensor_noise.read: must be in [0, 1], got -1"));
   EXPECT_TRUE(has(error([](json& j) { j["render"]["environment"] = {{"map", "README.md"}}; }),
                   "render.environment.map: expected an equirect .exr or .hdr file"));
   EXPECT_TRUE(has(error([](json& j) { j["render"]["environment"] = {{"color", {1, -1, 0}}}; }),
@@ -173,7 +185,9 @@ TEST(PathRenderDataset, OnlyRgbDiffersFromModeFast) {
   json fast_json = testing::SmallSpec();
   fast_json["scenes"] = 1;
   json path_json = fast_json;
-  path_json["render"] = {{"mode", "path"}, {"spp", 4}, {"max_bounces", 2}, {"denoise", true}};
+  path_json["render"] = {{"mode", "path"}, {"spp", 4}, {"max_bounces", 2}, {"denoise", true},
+                         {"lens", {{"aperture_radius", 0.01}, {"focus_distance", 0.6}}},
+                         {"sensor_noise", {{"read", 0.01}, {"shot", 0.002}}}};  // RGB only
   std::ofstream(dir / "fast.json") << fast_json.dump();
   std::ofstream(dir / "path.json") << path_json.dump();
   GeneratorOptions o;

@@ -12,6 +12,7 @@
 #include "libdata/mesh.h"
 #include "render/denoise.h"
 #include "render/path_tracer.h"
+#include "render/sensor_noise.h"
 #include "render/renderer.h"
 
 namespace gtforge {
@@ -403,6 +404,96 @@ TEST(PathTracer, ImagesAreIdenticalForAnyThreadCount) {
   EXPECT_EQ(one.radiance.data, three.radiance.data);
   EXPECT_EQ(one.rays, three.rays);
   EXPECT_NE(SmallScene(8, 5, 2, /*frame=*/1).rgb.data, one.rgb.data);  // frames draw their own streams
+}
+
+// Thin lens against brute-force geometry: a half-plane x >= 0 (albedo 0.5, uniform white
+// environment, black where rays miss) seen from 1 m. Each pixel's expected value is 0.5 times the
+// share of (pixel footprint x lens disk) whose thin-lens ray meets the half-plane, integrated on
+// a grid here and independent of the tracer's sampling. In focus the edge stays one pixel wide;
+// focused at 0.5 m it blurs by fx * r * |1/1 - 1/0.5| = 5.3 px each side.
+TEST(PathTracer, ThinLensBlursTheEdgeAsTheGeometrySays) {
+  TriangleMesh half = MakePlane(6, 6);
+  for (Eigen::Vector3f& v : half.vertices) v.x() += 3;  // x in [0, 6]
+  MeshLibrary lib({half});
+  RayScene scene(lib, {{0, Rigid3()}});
+  const PinholeCamera cam = PinholeCamera::FromHorizontalFov(40 * kPiD / 180, 48, 6);
+  const Eigen::Vector3d eye(0, 0, 1);
+  const Rigid3 pose = LookAt(eye, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitY());
+  const Rigid3 world_from_cam = Inverse(pose);
+  const Environment env(Eigen::Vector3f::Ones());
+  for (const double focus : {1.0, 0.5}) {
+    PathTraceOptions o = Options(1024);
+    o.environment = &env;
+    o.max_bounces = 0;
+    o.materials = {Material({0.5f, 0.5f, 0.5f}, 1.0f, 0, 0)};
+    o.lens_radius = 0.08f;
+    o.focus_distance = static_cast<float>(focus);
+    const PathTraceResult r = PathTraceFrame(scene, cam, pose, o);
+    int partial = 0;
+    for (int x = 0; x < cam.width; ++x) {
+      constexpr int kJitter = 16, kLens = 24;
+      int hits = 0, total = 0;
+      for (int j = 0; j < kJitter; ++j) {
+        const double u = x - 0.5 + (j + 0.5) / kJitter, v = 2.5;
+        const Eigen::Vector3d focal = cam.RayDirection(u, v) * focus;  // camera frame, depth = focus
+        for (int a = 0; a < kLens; ++a) {
+          for (int b = 0; b < kLens; ++b) {
+            const Eigen::Vector3d lens(0.08 * (2 * (a + 0.5) / kLens - 1), 0.08 * (2 * (b + 0.5) / kLens - 1), 0);
+            if (lens.head<2>().norm() > 0.08) continue;
+            const Eigen::Vector3d o_w = eye + world_from_cam.rotation * lens;
+            const Eigen::Vector3d d_w = world_from_cam.rotation * (focal - lens);
+            const Eigen::Vector3d hit = o_w + (-o_w.z() / d_w.z()) * d_w;
+            hits += hit.x() >= 0 && hit.x() <= 6 && std::abs(hit.y()) <= 3;
+            ++total;
+          }
+        }
+      }
+      const double expected = 0.5 * hits / total;
+      partial += expected > 0.01 && expected < 0.49;
+      for (int y = 0; y < cam.height; ++y)
+        EXPECT_NEAR(r.radiance.at(x, y, 1), expected, 0.03) << "focus " << focus << " m, pixel " << x << ", " << y;
+    }
+    if (focus == 1.0) EXPECT_LE(partial, 1) << "in focus: the edge crosses one pixel";
+    else EXPECT_GE(partial, 9) << "out of focus: ~2 x 5.3 px of blur";
+  }
+}
+
+TEST(PathTracer, ZeroApertureIsThePinhole) {
+  PathTraceOptions with_lens_field = Options(4);
+  with_lens_field.focus_distance = 0.3f;  // ignored without an aperture
+  const Environment env(Eigen::Vector3f::Ones());
+  with_lens_field.environment = &env;
+  PathTraceOptions pinhole = with_lens_field;
+  pinhole.focus_distance = 1;
+  const PlaneView view(50);
+  with_lens_field.materials = pinhole.materials = {Material({0.5f, 0.5f, 0.5f}, 0.5f, 0, 0)};
+  EXPECT_EQ(PathTraceFrame(view.scene, view.cam, view.pose, with_lens_field).rgb.data,
+            PathTraceFrame(view.scene, view.cam, view.pose, pinhole).rgb.data);
+}
+
+// The noise model's moments on a flat grey: mean kept, variance shot * x + read^2 (within the
+// sampling error of 64k values), seeded (the same twice, another frame differs), off = no-op.
+TEST(SensorNoise, HasTheModelsMomentsAndIsSeeded) {
+  const SensorNoise noise{0.02, 0.01};
+  ImageF a(256, 256, 1, 0.25f);
+  AddSensorNoise(a, noise, 7, 1, 2, 2);
+  double sum = 0, sum2 = 0;
+  for (float v : a.data) {
+    sum += v;
+    sum2 += double(v) * v;
+  }
+  const double n = a.data.size(), mean = sum / n, var = sum2 / n - mean * mean;
+  const double expected = 0.01 * 0.25 + 0.02 * 0.02;  // 0.0029
+  EXPECT_NEAR(mean, 0.25, 4 * std::sqrt(expected / n));
+  EXPECT_NEAR(var, expected, 4 * expected * std::sqrt(2 / n));
+  ImageF b(256, 256, 1, 0.25f), c(256, 256, 1, 0.25f), d(256, 256, 1, 0.25f);
+  AddSensorNoise(b, noise, 7, 1, 2, 1);
+  AddSensorNoise(c, noise, 7, 1, 3, 1);
+  AddSensorNoise(d, SensorNoise{}, 7, 1, 2, 1);
+  EXPECT_EQ(a.data, b.data) << "the same for any thread count";
+  EXPECT_NE(a.data, c.data);
+  EXPECT_EQ(d.data, std::vector<float>(d.data.size(), 0.25f));
+  EXPECT_THROW(AddSensorNoise(d, SensorNoise{-1, 0}, 0, 0, 0), std::invalid_argument);
 }
 
 TEST(PathTracer, SrgbRoundTrips) {

@@ -25,6 +25,7 @@
 #include "libdata/parallel.h"
 #include "libdata/random.h"
 #include "render/denoise.h"
+#include "render/sensor_noise.h"
 #include "tools/pipelines/frame_files.h"
 #include "tools/pipelines/frame_writer.h"
 
@@ -148,9 +149,13 @@ FrameBuffers DatasetGenerator::RenderImages(const ScenePlan& plan, const RayScen
   FrameBuffers b = RenderFrame(scene, spec_.camera, plan.cam_from_world.at(im_id), o);
   PathTraceResult r = PathTraceRgb(plan, scene, im_id, threads, o.background_image);
   b.rgb_noise = r.noise;
-  if (spec_.render.denoise) {
-    b.rgb_noisy = std::move(r.rgb);
-    r.rgb = EncodeSrgb8(DenoiseATrous(r.radiance, r.albedo, r.normal, b.depth));
+  const SensorNoise sensor{spec_.render.noise_read, spec_.render.noise_shot};
+  if (spec_.render.denoise || sensor.enabled()) {  // the sensor's noise on the (denoised) image
+    ImageF linear = spec_.render.denoise ? DenoiseATrous(r.radiance, r.albedo, r.normal, b.depth) : r.radiance;
+    AddSensorNoise(linear, sensor, spec_.seed, static_cast<uint64_t>(plan.scene_id), static_cast<uint64_t>(im_id),
+                   threads);
+    if (spec_.render.denoise) b.rgb_noisy = std::move(r.rgb);
+    r.rgb = EncodeSrgb8(linear);
   }
   b.rgb = std::move(r.rgb);
   return b;

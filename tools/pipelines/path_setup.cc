@@ -88,6 +88,8 @@ PathTraceOptions MakePathOptions(const SceneSpec& spec, const PathRenderSetup& s
   o.environment_visible = setup.environment_visible;
   o.background = spec.background.color;
   o.aovs = spec.render.denoise;
+  o.lens_radius = static_cast<float>(spec.render.lens_radius);
+  o.focus_distance = static_cast<float>(spec.render.focus_distance);
   return o;
 }
 
