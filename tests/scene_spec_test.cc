@@ -172,7 +172,7 @@ TEST(SceneSpec, ValidationErrorsNameKeyPathAndRange) {
       {"typo nested key", [](json& j) { j["placement"]["min_gpa"] = 1; }, {"placement.min_gpa", "\"min_gap\""}},
       {"typo render key", [](json& j) { j["render"]["supersampel"] = 2; }, {"render.supersampel", "\"supersample\""}},
       {"far-off key lists valid keys", [](json& j) { j["render"]["zzzzzzzzzzzz"] = 2; },
-       {"render.zzzzzzzzzzzz: unknown key (valid keys: mode, supersample, normals, depth_exr, spp, max_bounces, exposure, clamp, denoise, environment)"}},
+       {"render.zzzzzzzzzzzz: unknown key (valid keys: mode, supersample, normals, depth_exr, spp, max_bounces, exposure, clamp, denoise, environment, lens, sensor_noise)"}},
       {"fx <= 0", [](json& j) { j["camera"]["K"][0] = 0; }, {"camera.K[0]", "fx must be > 0"}},
       {"fy <= 0", [](json& j) { j["camera"]["K"][4] = -5; }, {"camera.K[4]", "fy must be > 0"}},
       {"K last row", [](json& j) { j["camera"]["K"][8] = 2; }, {"camera.K", "[fx, 0, cx, 0, fy, cy, 0, 0, 1]"}},
