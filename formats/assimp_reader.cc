@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <initializer_list>
 #include <map>
 #include <stdexcept>
 
@@ -44,17 +45,41 @@ Image8 FromTexels(const aiTexture& t) {  // uncompressed embedded texture, BGRA 
   return out;
 }
 
+// A bump (height) map as a tangent-space normal map, by central differences (wrapping, as the
+// texture repeats): height = grey level (mean of RGB) x kBumpTexels texels, so a ramp from black
+// to white over N texels tilts the normal by atan(kBumpTexels / N). n = normalize(-dh/dx,
+// dh/dy, 1): image x is the tangent (+u), the image's top the bitangent.
+constexpr float kBumpTexels = 10.0f;
+
+Image8 NormalsFromHeight(const Image8& height) {
+  const int w = height.width, h = height.height;
+  const auto at = [&](int x, int y) {
+    x = (x % w + w) % w, y = (y % h + h) % h;
+    return (height.at(x, y, 0) + height.at(x, y, 1) + height.at(x, y, 2)) / (3 * 255.0f) * kBumpTexels;
+  };
+  Image8 out(w, h, 3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float dx = (at(x + 1, y) - at(x - 1, y)) / 2, dy = (at(x, y + 1) - at(x, y - 1)) / 2;
+      const Eigen::Vector3f n = Eigen::Vector3f(-dx, dy, 1).normalized();
+      for (int k = 0; k < 3; ++k) out.at(x, y, k) = static_cast<uint8_t>(std::lround((n[k] + 1) / 2 * 255));
+    }
+  return out;
+}
+
 class AssimpTextures {
  public:
   AssimpTextures(const aiScene& scene, const std::filesystem::path& model, std::vector<std::string>& warnings)
       : scene_(scene), dir_(model.parent_path()), who_(model.string()), warnings_(warnings) {}
 
-  // The diffuse / base-colour texture of `mat`, or null; *key names it.
-  std::shared_ptr<const Image8> Get(const aiMaterial& mat, std::string* key) {
+  // The first texture of `mat` of one of `types`, or null; *key names it.
+  std::shared_ptr<const Image8> Get(const aiMaterial& mat, std::initializer_list<aiTextureType> types, std::string* key) {
     aiString name;
-    if (mat.GetTexture(aiTextureType_DIFFUSE, 0, &name) != AI_SUCCESS &&
-        mat.GetTexture(aiTextureType_BASE_COLOR, 0, &name) != AI_SUCCESS)
-      return nullptr;
+    bool found = false;
+    for (aiTextureType t : types) {
+      if ((found = mat.GetTexture(t, 0, &name) == AI_SUCCESS)) break;
+    }
+    if (!found) return nullptr;
     *key = name.C_Str();
     if (key->empty()) return nullptr;
     auto it = cache_.find(*key);
@@ -159,8 +184,16 @@ std::vector<MeshPart> ReadAssimpParts(const std::filesystem::path& path, std::ve
         ReadPbrFactors(mat, part);
       }
       if (in.HasTextureCoords(0)) {
-        part.texture = textures.Get(mat, &part.texture_key);
-        if (part.texture) {
+        part.texture = textures.Get(mat, {aiTextureType_DIFFUSE, aiTextureType_BASE_COLOR}, &part.texture_key);
+        // OBJ/MTL: norm -> NORMALS (a normal map), map_Bump / bump -> HEIGHT (a bump map).
+        part.normal_texture = textures.Get(mat, {aiTextureType_NORMALS}, &part.normal_key);
+        if (!part.normal_texture) {
+          if (auto height = textures.Get(mat, {aiTextureType_HEIGHT}, &part.normal_key)) {
+            part.normal_texture = std::make_shared<Image8>(NormalsFromHeight(*height));
+            part.normal_key += " (bump)";
+          }
+        }
+        if (part.texture || part.normal_texture) {
           for (unsigned i = 0; i < in.mNumVertices; ++i)  // assimp: v = 0 at the bottom
             part.uvs.emplace_back(in.mTextureCoords[0][i].x, 1.0f - in.mTextureCoords[0][i].y);
         }

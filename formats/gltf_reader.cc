@@ -202,18 +202,22 @@ class GltfReader {
     }
 
     Eigen::Vector3f factor = Eigen::Vector3f::Ones();
-    int tex_image = -1, tex_coord = 0;
+    const tinygltf::TextureInfo* base_tex = nullptr;
+    const tinygltf::TextureInfo* mr_tex = nullptr;
+    const tinygltf::NormalTextureInfo* normal_tex = nullptr;
     if (prim.material >= 0 && prim.material < int(m_.materials.size())) {
-      const auto& pbr = m_.materials[prim.material].pbrMetallicRoughness;
+      const tinygltf::Material& mat = m_.materials[prim.material];
+      const auto& pbr = mat.pbrMetallicRoughness;
       if (pbr.baseColorFactor.size() >= 3)
         factor = Eigen::Vector3f(float(pbr.baseColorFactor[0]), float(pbr.baseColorFactor[1]), float(pbr.baseColorFactor[2]));
       part.has_material = true;
       part.diffuse = factor;
       part.roughness = static_cast<float>(std::clamp(pbr.roughnessFactor, 0.0, 1.0));
       part.metallic = static_cast<float>(std::clamp(pbr.metallicFactor, 0.0, 1.0));
-      const int ti = pbr.baseColorTexture.index;
-      if (ti >= 0 && ti < int(m_.textures.size())) tex_image = m_.textures[ti].source;
-      tex_coord = pbr.baseColorTexture.texCoord;
+      if (pbr.baseColorTexture.index >= 0) base_tex = &pbr.baseColorTexture;
+      if (pbr.metallicRoughnessTexture.index >= 0) mr_tex = &pbr.metallicRoughnessTexture;
+      if (mat.normalTexture.index >= 0) normal_tex = &mat.normalTexture;
+      if (normal_tex && !std::isfinite(normal_tex->scale)) Fail("material " + std::to_string(prim.material) + ": normalTexture.scale is not finite");
     }
     const auto col_it = prim.attributes.find("COLOR_0");
     if (col_it != prim.attributes.end()) {
@@ -222,21 +226,42 @@ class GltfReader {
       for (size_t i = 0; i < n; ++i)
         part.colors.push_back(Eigen::Vector3f(col[nc * i], col[nc * i + 1], col[nc * i + 2]).cwiseProduct(factor).cwiseMax(0.0f).cwiseMin(1.0f));
     }
-    if (tex_image >= 0 && tex_image < int(m_.images.size())) {
-      const auto uv_it = prim.attributes.find("TEXCOORD_" + std::to_string(tex_coord));
-      if (uv_it != prim.attributes.end()) {
-        const std::vector<float> uv = ReadFloats(uv_it->second, true, &nc);
-        if (nc != 2 || uv.size() / 2 != n) Fail("TEXCOORD accessor is not VEC2 per vertex");
-        for (size_t i = 0; i < n; ++i) part.uvs.emplace_back(uv[2 * i], uv[2 * i + 1]);  // v = 0 at the top, as glTF
-        part.texture = Texture(tex_image, factor, &part.texture_key);
-      }
-      if (!part.texture) part.uvs.clear();
+    // One uv set per mesh: the base colour texture's, else the metallic-roughness or normal
+    // texture's; a map on another TEXCOORD set is dropped with a warning.
+    const int tex_coord = base_tex ? base_tex->texCoord : mr_tex ? mr_tex->texCoord : normal_tex ? normal_tex->texCoord : -1;
+    const auto uv_it = prim.attributes.find("TEXCOORD_" + std::to_string(tex_coord));
+    if (tex_coord < 0 || uv_it == prim.attributes.end()) {
+      parts_.push_back(std::move(part));
+      return;
+    }
+    const auto same_set = [&](int set, const char* what) {
+      if (set == tex_coord) return true;
+      warnings_.push_back(who_ + ": " + what + " uses TEXCOORD_" + std::to_string(set) + ", not TEXCOORD_" +
+                          std::to_string(tex_coord) + "; ignored");
+      return false;
+    };
+    if (base_tex) part.texture = Texture(base_tex->index, factor, &part.texture_key);
+    if (mr_tex && same_set(mr_tex->texCoord, "metallicRoughnessTexture"))
+      part.metallic_roughness_texture = Texture(mr_tex->index, Eigen::Vector3f::Ones(), &part.metallic_roughness_key);
+    if (normal_tex && same_set(normal_tex->texCoord, "normalTexture")) {
+      part.normal_texture = Texture(normal_tex->index, Eigen::Vector3f::Ones(), &part.normal_key);
+      part.normal_scale = static_cast<float>(normal_tex->scale);
+    }
+    if (part.texture || part.metallic_roughness_texture || part.normal_texture) {
+      const std::vector<float> uv = ReadFloats(uv_it->second, true, &nc);
+      if (nc != 2 || uv.size() / 2 != n) Fail("TEXCOORD accessor is not VEC2 per vertex");
+      for (size_t i = 0; i < n; ++i) part.uvs.emplace_back(uv[2 * i], uv[2 * i + 1]);  // v = 0 at the top, as glTF
     }
     parts_.push_back(std::move(part));
   }
 
-  // The decoded image, with the base colour factor multiplied in; cached per (image, factor).
-  std::shared_ptr<const Image8> Texture(int image, const Eigen::Vector3f& factor, std::string* key) {
+  // The decoded image of texture `texture`, with the base colour factor multiplied in; cached per (image, factor).
+  std::shared_ptr<const Image8> Texture(int texture, const Eigen::Vector3f& factor, std::string* key) {
+    const int image = texture < int(m_.textures.size()) ? m_.textures[texture].source : -1;
+    if (image < 0 || image >= int(m_.images.size())) {
+      warnings_.push_back(who_ + ": texture " + std::to_string(texture) + " names no image; ignored");
+      return nullptr;
+    }
     const tinygltf::Image& im = m_.images[image];
     *key = (im.uri.empty() ? "image " + std::to_string(image) : im.uri);
     if (factor != Eigen::Vector3f::Ones())

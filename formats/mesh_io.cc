@@ -43,14 +43,48 @@ Image8 DecodeImageRgb(const unsigned char* bytes, size_t size) {
   return out;
 }
 
+namespace {
+
+// One kind of texture of a part: the image and the key naming it among parts.
+struct PartMap {
+  std::shared_ptr<const Image8> MeshPart::*texture;
+  std::string MeshPart::*key;
+  const char* what;
+};
+constexpr PartMap kBaseMap{&MeshPart::texture, &MeshPart::texture_key, "texture"};
+constexpr PartMap kMetallicRoughnessMap{&MeshPart::metallic_roughness_texture, &MeshPart::metallic_roughness_key,
+                                        "metallic-roughness texture"};
+constexpr PartMap kNormalMap{&MeshPart::normal_texture, &MeshPart::normal_key, "normal texture"};
+
+// The first part with a map of this kind (a texture and uvs to sample it); null if none.
+const MeshPart* FirstWithMap(const std::vector<MeshPart>& parts, const PartMap& map) {
+  for (const MeshPart& p : parts)
+    if (!p.faces.empty() && p.*map.texture && !p.uvs.empty()) return &p;
+  return nullptr;
+}
+
+// Whether `part` samples the kept map of this kind (the same texture); a warning when it has
+// another one, which is not kept.
+bool UsesKeptMap(const MeshPart& part, size_t index, const MeshPart* kept, const PartMap& map,
+                 std::vector<std::string>& warnings) {
+  if (!kept || !(part.*map.texture) || part.uvs.empty()) return false;
+  if (part.*map.key == kept->*map.key) return true;
+  warnings.push_back("part " + std::to_string(index) + " uses " + map.what + " '" + part.*map.key + "'; only '" +
+                     kept->*map.key + "' is kept");
+  return false;
+}
+
+}  // namespace
+
 TriangleMesh MergeParts(const std::vector<MeshPart>& parts, std::vector<std::string>& warnings) {
   TriangleMesh mesh;
-  const MeshPart* textured = nullptr;
+  const MeshPart* textured = FirstWithMap(parts, kBaseMap);
+  const MeshPart* mr = FirstWithMap(parts, kMetallicRoughnessMap);
+  const MeshPart* normal = FirstWithMap(parts, kNormalMap);
   const MeshPart* with_material = nullptr;
   bool any_colors = false, diffuse_differs = false;
   for (const MeshPart& p : parts) {
     if (p.faces.empty()) continue;
-    if (!textured && p.texture && !p.uvs.empty()) textured = &p;
     if (!p.colors.empty()) any_colors = true;
     if (p.has_material) {
       if (!with_material) with_material = &p;
@@ -58,9 +92,13 @@ TriangleMesh MergeParts(const std::vector<MeshPart>& parts, std::vector<std::str
     }
   }
   const bool textured_mesh = textured != nullptr;
+  const bool mapped_mesh = textured_mesh || mr || normal;  // keeps uvs
   const bool colored = any_colors || (!textured_mesh && diffuse_differs);
-  if (textured_mesh) {
-    mesh.texture = *textured->texture;
+  if (textured_mesh) mesh.texture = *textured->texture;
+  if (mr) mesh.metallic_roughness_texture = *mr->metallic_roughness_texture;
+  if (normal) {
+    mesh.normal_texture = *normal->normal_texture;
+    mesh.normal_scale = normal->normal_scale;
   }
   if (with_material) {
     mesh.base_color = with_material->diffuse;
@@ -79,20 +117,24 @@ TriangleMesh MergeParts(const std::vector<MeshPart>& parts, std::vector<std::str
       if (!p.colors.empty()) mesh.vertex_colors.insert(mesh.vertex_colors.end(), p.colors.begin(), p.colors.end());
       else mesh.vertex_colors.resize(mesh.vertices.size(), p.diffuse);
     }
-    if (textured_mesh) {
-      const bool own = p.texture && !p.uvs.empty();
-      if (own && p.texture_key != textured->texture_key) {
-        warnings.push_back("part " + std::to_string(i) + " uses texture '" + p.texture_key +
-                           "'; only '" + textured->texture_key + "' is kept");
-      }
+    // A base texture other than the kept one stays sampled (wrong colours, the warning says so).
+    UsesKeptMap(p, i, textured, kBaseMap, warnings);
+    const uint8_t maps =
+        (UsesKeptMap(p, i, mr, kMetallicRoughnessMap, warnings) ? TriangleMesh::kMetallicRoughnessMap : 0) |
+        (UsesKeptMap(p, i, normal, kNormalMap, warnings) ? TriangleMesh::kNormalMap : 0);
+    mesh.face_maps.resize(mesh.faces.size(), maps);
+    if (mapped_mesh) {
       if (!p.uvs.empty()) {
         mesh.uvs.insert(mesh.uvs.end(), p.uvs.begin(), p.uvs.end());
       } else {
-        warnings.push_back("part " + std::to_string(i) + " has no texture coordinates; uv (0, 0) used");
+        if (textured_mesh) warnings.push_back("part " + std::to_string(i) + " has no texture coordinates; uv (0, 0) used");
         mesh.uvs.resize(mesh.vertices.size(), Eigen::Vector2f::Zero());
       }
     }
   }
+  const uint8_t all = (mr ? TriangleMesh::kMetallicRoughnessMap : 0) | (normal ? TriangleMesh::kNormalMap : 0);
+  if (std::all_of(mesh.face_maps.begin(), mesh.face_maps.end(), [&](uint8_t m) { return m == all; }))
+    mesh.face_maps.clear();  // every face uses every map (or there are none)
   return mesh;
 }
 

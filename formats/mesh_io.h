@@ -13,7 +13,11 @@
 // - base_color: the diffuse colour of the first part that has a material (glTF:
 //   baseColorFactor, which is also multiplied into the texture and COLOR_0; assimp: the
 //   material's base or diffuse colour; assimp's generated "DefaultMaterial" is ignored).
-// - uvs are kept only when the mesh is textured; they are passed through unwrapped (glTF allows
+// - glTF metallicRoughnessTexture / normalTexture (linear, factors not multiplied in): the mesh
+//   keeps the first part's map of each kind; face_maps marks the faces of parts that use it
+//   (another map: a warning, those faces unmapped). One uv set: the base colour texture's
+//   TEXCOORD_n, else the first map's; a map on another set is dropped with a warning.
+// - uvs are kept only when the mesh is textured or has one of those maps; they are passed through unwrapped (glTF allows
 //   repeat: BoxTextured has u up to 6). assimp's bottom-up v is flipped to v = 1 - v.
 // Textures are decoded by OpenCV (cv::imdecode) on both paths, alpha dropped, RGB kept.
 // assimp imports raw first (NaN check, then post-processing: joining would hide a NaN vertex);

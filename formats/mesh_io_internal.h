@@ -21,6 +21,10 @@ struct MeshPart {
   Eigen::Vector3f diffuse{0.7f, 0.7f, 0.7f};  // material colour
   bool has_material = false;
   float roughness = 0.5f, metallic = 0.0f, specular = 0.5f;  // metallic-roughness factors
+  // PBR maps sampled by `uvs` (null when none), keys as texture_key; TriangleMesh documents them.
+  std::shared_ptr<const Image8> metallic_roughness_texture, normal_texture;
+  std::string metallic_roughness_key, normal_key;
+  float normal_scale = 1.0f;
 };
 
 // Decodes PNG/JPEG/... bytes to RGB 8-bit; empty image when OpenCV cannot decode them.

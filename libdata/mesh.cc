@@ -28,6 +28,19 @@ void TriangleMesh::Check() const {
     throw std::invalid_argument(who + ": uv count differs from vertex count");
   if (!texture.empty() && texture.channels != 3)
     throw std::invalid_argument(who + ": texture must be RGB");
+  for (const Image8* map : {&metallic_roughness_texture, &normal_texture}) {
+    if (!map->empty() && (map->channels != 3 || uvs.empty()))
+      throw std::invalid_argument(who + ": metallic-roughness / normal textures must be RGB with uvs");
+  }
+  if (!face_maps.empty() && face_maps.size() != faces.size())
+    throw std::invalid_argument(who + ": face map flags count differs from face count");
+  if (!std::isfinite(normal_scale))
+    throw std::invalid_argument(who + ": normal texture scale is not finite");
+}
+
+bool TriangleMesh::UsesMap(size_t face, uint8_t map) const {
+  const Image8& tex = map == kNormalMap ? normal_texture : metallic_roughness_texture;
+  return !tex.empty() && !uvs.empty() && (face_maps.empty() || (face_maps[face] & map) != 0);
 }
 
 Eigen::Vector3f TriangleMesh::Min() const {

@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -22,10 +23,22 @@ struct TriangleMesh {
   float roughness = 0.5f;  // perceptual roughness in [0, 1] (GGX alpha = roughness^2)
   float metallic = 0.0f;   // 0 dielectric .. 1 metal
   float specular = 0.5f;   // dielectric reflectance at normal incidence = 0.08 * specular
+  // glTF 2.0 PBR maps (linear 8-bit RGB, sampled by `uvs`, empty if none), used by the path tracer:
+  // metallic_roughness_texture: G x roughness and B x metallic (the factors above);
+  // normal_texture: tangent-space normals (RGB = (n + 1) / 2, +Y towards the image top), x and y
+  // scaled by normal_scale. face_maps (empty: every face) says which faces use them (bits
+  // kMetallicRoughnessMap, kNormalMap): a file's parts without a map leave it off.
+  static constexpr uint8_t kMetallicRoughnessMap = 1, kNormalMap = 2;
+  Image8 metallic_roughness_texture;
+  Image8 normal_texture;
+  float normal_scale = 1.0f;
+  std::vector<uint8_t> face_maps;
 
   // Throws std::invalid_argument with `name` and the reason: no faces, non-finite vertices,
   // face indices out of range, colour/uv arrays of the wrong size.
   void Check() const;
+  // Whether face f uses the map bit `map` (a texture is present and face_maps allows it).
+  bool UsesMap(size_t face, uint8_t map) const;
   // Axis-aligned bounds of the vertices.
   Eigen::Vector3f Min() const;
   Eigen::Vector3f Max() const;

@@ -33,8 +33,8 @@ struct Tracer {
     const InstanceMaterial& m = materials[hit.instance];
     PbrMaterial out;
     out.base_color = m.base_color ? *m.base_color : Eigen::Vector3f(p.albedo.cwiseProduct(m.color_scale));
-    out.roughness = m.roughness;
-    out.metallic = m.metallic;
+    out.roughness = m.roughness_map ? m.roughness * p.roughness_scale : m.roughness;
+    out.metallic = m.metallic_map ? m.metallic * p.metallic_scale : m.metallic;
     out.specular = m.specular;
     return out;
   }
@@ -67,7 +67,8 @@ struct Tracer {
         sink += beta.cwiseProduct(le) * w;
         break;
       }
-      const SurfacePoint p = Interpolate(scene.impl(), hit, o, d);
+      SurfacePoint p = Interpolate(scene.impl(), hit, o, d);
+      ApplyPbrMaps(scene.impl(), hit, &p);
       const PbrBsdf bsdf(MaterialAt(hit, p));
       if (first && depth == 0) {
         first->albedo = MaterialAt(hit, p).base_color;

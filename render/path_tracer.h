@@ -1,7 +1,7 @@
 // The physically based RGB of render mode "path": a unidirectional path tracer on the RayScene
 // (pbrt-v4's PathIntegrator): next event estimation with multiple importance sampling (power
 // heuristic, every light sampled at every vertex) against BSDF sampling, Russian roulette after 3 bounces, metallic-roughness
-// materials (render/bsdf.h), point/spot/quad lights and an environment (render/lights.h).
+// materials (render/bsdf.h; glTF metallic-roughness and normal textures: render/surface.h), point/spot/quad lights and an environment (render/lights.h).
 // Every pixel has its own random stream Random::For({seed, scene, frame, pixel}) and the
 // samples of a pixel are drawn in order, so the image does not depend on the thread count.
 // Only RGB comes from here; depth, masks and gt_info stay with the exact primary pass.
@@ -22,11 +22,15 @@
 namespace gtforge {
 
 // The material of one RayScene instance: albedo from the mesh (texture, vertex colours or
-// base_color) times color_scale unless base_color replaces it.
+// base_color) times color_scale unless base_color replaces it. The mesh's normal texture
+// always applies (render/surface.h, ApplyPbrMaps).
 struct InstanceMaterial {
   std::optional<Eigen::Vector3f> base_color;
   Eigen::Vector3f color_scale{1, 1, 1};
   float roughness = 0.5f, metallic = 0.0f, specular = 0.5f;
+  // Whether the mesh's metallic-roughness texture (G, B) multiplies roughness / metallic (glTF:
+  // texel x factor); off where the spec overrides the value.
+  bool roughness_map = true, metallic_map = true;
 };
 // The mesh file's factors (TriangleMesh::roughness, metallic, specular) of every instance.
 std::vector<InstanceMaterial> MeshMaterials(const RayScene& scene);

@@ -20,6 +20,20 @@ Eigen::Vector3f SampleBilinear(const Image8& img, float x, float y) {
   return c;
 }
 
+namespace {
+
+// Bilinear texel at uv (repeat), texel centres at (i + 0.5) / size.
+Eigen::Vector3f SampleAtUv(const Image8& img, Eigen::Vector2f uv) {
+  uv = uv.array() - uv.array().floor();
+  return SampleBilinear(img, uv.x() * img.width - 0.5f, uv.y() * img.height - 0.5f);
+}
+
+Eigen::Vector2f InterpolateUv(const TriangleMesh& mesh, const Eigen::Vector3i& f, const RayHit& hit) {
+  return (1 - hit.u - hit.v) * mesh.uvs[f[0]] + hit.u * mesh.uvs[f[1]] + hit.v * mesh.uvs[f[2]];
+}
+
+}  // namespace
+
 SurfacePoint Interpolate(const RayScene::Impl& s, const RayHit& hit, const Eigen::Vector3f& origin,
                          const Eigen::Vector3f& dir) {
   const MeshInstance& inst = s.instances[hit.instance];
@@ -39,10 +53,7 @@ SurfacePoint Interpolate(const RayScene::Impl& s, const RayHit& hit, const Eigen
   p.geometric_normal = ng;
   p.shading_normal = ns;
   if (!mesh.uvs.empty() && !mesh.texture.empty()) {
-    Eigen::Vector2f uv = w0 * mesh.uvs[f[0]] + w1 * mesh.uvs[f[1]] + w2 * mesh.uvs[f[2]];
-    uv = uv.array() - uv.array().floor();  // repeat
-    p.albedo = SampleBilinear(mesh.texture, uv.x() * mesh.texture.width - 0.5f,
-                              uv.y() * mesh.texture.height - 0.5f);
+    p.albedo = SampleAtUv(mesh.texture, InterpolateUv(mesh, f, hit));
   } else if (!mesh.vertex_colors.empty()) {
     p.albedo = w0 * mesh.vertex_colors[f[0]] + w1 * mesh.vertex_colors[f[1]] +
                w2 * mesh.vertex_colors[f[2]];
@@ -50,6 +61,38 @@ SurfacePoint Interpolate(const RayScene::Impl& s, const RayHit& hit, const Eigen
     p.albedo = mesh.base_color;
   }
   return p;
+}
+
+void ApplyPbrMaps(const RayScene::Impl& s, const RayHit& hit, SurfacePoint* p) {
+  const TriangleMesh& mesh = s.library->meshes[s.instances[hit.instance].mesh];
+  const bool mr = mesh.UsesMap(hit.primitive, TriangleMesh::kMetallicRoughnessMap);
+  const bool normal = mesh.UsesMap(hit.primitive, TriangleMesh::kNormalMap);
+  if (!mr && !normal) return;
+  const Eigen::Vector3i f = mesh.faces[hit.primitive];
+  const Eigen::Vector2f uv = InterpolateUv(mesh, f, hit);
+  if (mr) {
+    const Eigen::Vector3f texel = SampleAtUv(mesh.metallic_roughness_texture, uv);
+    p->roughness_scale = texel[1];
+    p->metallic_scale = texel[2];
+  }
+  if (!normal) return;
+  const Eigen::Vector3f e1 = mesh.vertices[f[1]] - mesh.vertices[f[0]], e2 = mesh.vertices[f[2]] - mesh.vertices[f[0]];
+  const Eigen::Vector2f d1 = mesh.uvs[f[1]] - mesh.uvs[f[0]], d2 = mesh.uvs[f[2]] - mesh.uvs[f[0]];
+  const float det = d1.x() * d2.y() - d2.x() * d1.y();
+  if (!(std::abs(det) > 1e-12f)) return;
+  const Eigen::Matrix3f& r = s.normal_to_world[hit.instance];
+  const Eigen::Vector3f dpdu = r * ((e1 * d2.y() - e2 * d1.y()) / det);
+  const Eigen::Vector3f dpdv = r * ((e2 * d1.x() - e1 * d2.x()) / det);
+  // The front side's frame; a hit on the back mirrors the result.
+  const float side = (r * e1.cross(e2)).dot(p->geometric_normal) >= 0 ? 1.0f : -1.0f;
+  const Eigen::Vector3f n = side * p->shading_normal;
+  const Eigen::Vector3f t = (dpdu - n * n.dot(dpdu)).normalized();
+  Eigen::Vector3f b = n.cross(t);
+  if (b.dot(dpdv) > 0) b = -b;  // towards the image top (v = 0)
+  const Eigen::Vector3f c = SampleAtUv(mesh.normal_texture, uv) * 2 - Eigen::Vector3f::Ones();
+  const Eigen::Vector3f mapped =
+      side * (mesh.normal_scale * (c.x() * t + c.y() * b) + c.z() * n).normalized();
+  if (mapped.allFinite() && mapped.dot(p->geometric_normal) > 0) p->shading_normal = mapped;
 }
 
 }  // namespace gtforge

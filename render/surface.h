@@ -15,9 +15,21 @@ Eigen::Vector3f SampleBilinear(const Image8& img, float x, float y);
 // Surface attributes at a hit, in world coordinates; both normals face the incoming ray.
 struct SurfacePoint {
   Eigen::Vector3f position, shading_normal, geometric_normal, albedo;
+  // ApplyPbrMaps: the metallic-roughness texel's G (roughness) and B (metallic), else 1.
+  float roughness_scale = 1, metallic_scale = 1;
 };
 
 SurfacePoint Interpolate(const RayScene::Impl& s, const RayHit& hit, const Eigen::Vector3f& origin,
                          const Eigen::Vector3f& dir);
+
+// The path tracer's glTF 2.0 maps at the hit, where the mesh has them (TriangleMesh::UsesMap):
+// the metallic-roughness texel into roughness_scale / metallic_scale, and the normal texture
+// into shading_normal. Tangent frame per triangle from its uvs (no file tangents: gtforge
+// computes its own vertex normals): T = dp/du made orthogonal to the interpolated normal N,
+// B = N x T with the sign that points it to the image's top (-dp/dv), so mirrored uvs keep
+// glTF's "+Y up" convention; n = normalize(scale x T + scale y B + z N), with (x, y, z) = 2 rgb - 1.
+// Seen from the back the mapped normal is mirrored with the surface; one tilted below the
+// geometric surface is left unmapped. Triangles with degenerate uvs stay unmapped.
+void ApplyPbrMaps(const RayScene::Impl& s, const RayHit& hit, SurfacePoint* p);
 
 }  // namespace gtforge

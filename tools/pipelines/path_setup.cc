@@ -60,6 +60,8 @@ std::vector<InstanceMaterial> ResolveMaterials(const std::vector<MeshInstance>& 
     m.roughness = static_cast<float>(spec.roughness.value_or(mesh.roughness));
     m.metallic = static_cast<float>(spec.metallic.value_or(mesh.metallic));
     m.specular = static_cast<float>(spec.specular.value_or(mesh.specular));
+    m.roughness_map = !spec.roughness && !spec.roughness_range;
+    m.metallic_map = !spec.metallic && !spec.metallic_range;
     // The same five draws for every instance, used or not, so one range never shifts another.
     Random rng = Random::For({seed, static_cast<uint64_t>(scene_id), static_cast<uint64_t>(i), kMaterialStream});
     for (int k = 0; k < 3; ++k) m.color_scale[k] = static_cast<float>(1 + spec.color_jitter * rng.Uniform(-1, 1));
