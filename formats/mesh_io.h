@@ -17,6 +17,8 @@
 //   keeps the first part's map of each kind; face_maps marks the faces of parts that use it
 //   (another map: a warning, those faces unmapped). One uv set: the base colour texture's
 //   TEXCOORD_n, else the first map's; a map on another set is dropped with a warning.
+//   assimp: NORMALS textures (OBJ norm) as normal maps, HEIGHT (OBJ map_Bump / bump) turned
+//   into normal maps by central differences (assimp_reader.cc, NormalsFromHeight).
 // - uvs are kept only when the mesh is textured or has one of those maps; they are passed through unwrapped (glTF allows
 //   repeat: BoxTextured has u up to 6). assimp's bottom-up v is flipped to v = 1 - v.
 // Textures are decoded by OpenCV (cv::imdecode) on both paths, alpha dropped, RGB kept.
