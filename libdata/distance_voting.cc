@@ -26,43 +26,31 @@ void CircleIntersections(const Eigen::Vector2d& pa, double ra, const Eigen::Vect
   if (h > 0) out.push_back(mid - h * perp);
 }
 
-bool Agrees(double d_pred, double d_hyp, double tolerance) {
-  return std::abs(d_pred - d_hyp) < tolerance * std::max(d_pred, 1.0);
-}
-
-// How many mask pixels' predicted distances agree with `x`.
-int CountAgreeing(const std::vector<Eigen::Vector2f>& pixels, const std::vector<float>& d, const Eigen::Vector2d& x,
-                  double tolerance) {
-  int count = 0;
-  for (size_t p = 0; p < pixels.size(); ++p) count += Agrees(d[p], (x - pixels[p].cast<double>()).norm(), tolerance);
-  return count;
-}
-
 // Gauss-Newton on sum (|x - p| - d_p)^2 over the pixels agreeing with x (re-chosen each step).
-Eigen::Vector2d Refine(const std::vector<Eigen::Vector2f>& pixels, const std::vector<float>& d, Eigen::Vector2d x,
-                       double tolerance) {
+Eigen::Vector2d Refine(const DistanceBand& all, Eigen::Vector2d x) {
   for (int step = 0; step < 5; ++step) {
-    double a = 0, b = 0, c = 0, ra = 0, rb = 0;  // J^T J = [a b; b c], J^T r = [ra rb]
-    for (size_t p = 0; p < pixels.size(); ++p) {
-      const double dx = x.x() - pixels[p].x(), dy = x.y() - pixels[p].y(), r = std::sqrt(dx * dx + dy * dy);
-      if (!Agrees(d[p], r, tolerance) || !(r > 1e-6)) continue;
-      const double jx = dx / r, jy = dy / r, res = r - d[p];
-      a += jx * jx, b += jx * jy, c += jy * jy, ra += jx * res, rb += jy * res;
-    }
+    double s[5];  // J^T J = [a b; b c], J^T r = [ra rb]
+    BandNormalEquations(all, static_cast<float>(x.x()), static_cast<float>(x.y()), s);
+    const double a = s[0], b = s[1], c = s[2], ra = s[3], rb = s[4];
     const double det = a * c - b * b, trace = a + c;
     if (!(det > 1e-9 * (1 + trace * trace))) break;
     const Eigen::Vector2d delta((c * ra - b * rb) / det, (a * rb - b * ra) / det);
     x -= delta;
-    if (delta.squaredNorm() < 1e-8) break;
+    if (delta.squaredNorm() < 1e-6) break;  // 1e-3 px: the float sums' resolution
   }
   return x;
 }
 
-VotedKeypoint VoteOne(const KeypointMaps& maps, int k, const VotingOptions& o, const PixelBox& box) {
+VotedKeypoint VoteOne(const KeypointMaps& maps, int k, const VotingOptions& o, const PixelBox& box,
+                      const std::vector<int>& scoring_pixels) {
   const int n_pix = maps.pixel_count();
   Random rng = Random::For({o.seed, static_cast<uint64_t>(k)});
   std::vector<float> d(n_pix);
-  for (int p = 0; p < n_pix; ++p) d[p] = maps.distances[static_cast<size_t>(p) * maps.keypoints + k];
+  DistanceBand all(n_pix);
+  for (int p = 0; p < n_pix; ++p) {
+    d[p] = maps.distances[static_cast<size_t>(p) * maps.keypoints + k];
+    all.Add(maps.pixels[p], d[p], static_cast<float>(o.tolerance));
+  }
 
   // 1-2: hypotheses from circle pairs, inside the mask's neighbourhood.
   const double grow = o.neighbourhood * box.Side();
@@ -115,32 +103,17 @@ VotedKeypoint VoteOne(const KeypointMaps& maps, int k, const VotingOptions& o, c
   for (size_t i = 0; i < n_cand; ++i) candidates.push_back(in_window[i * in_window.size() / n_cand]);
 
   // 4: score each candidate by the scoring pixels' agreement (Eq. 1).
-  const std::vector<int> scoring = ScoringPixels(n_pix, o.score_pixels, rng);
-  // |r - d| < l  <=>  (d - l)^2 < r^2 < (d + l)^2 (the lower bound only when d > l): no sqrt, so
-  // the loop vectorises.
-  std::vector<float> su(scoring.size()), sv(scoring.size()), lo2(scoring.size()), hi2(scoring.size());
-  for (size_t i = 0; i < scoring.size(); ++i) {
-    su[i] = maps.pixels[scoring[i]].x();
-    sv[i] = maps.pixels[scoring[i]].y();
-    const float dp = d[scoring[i]], l = static_cast<float>(o.tolerance) * std::max(dp, 1.f);
-    lo2[i] = dp > l ? (dp - l) * (dp - l) : -1.f;
-    hi2[i] = (dp + l) * (dp + l);
-  }
+  DistanceBand scoring(scoring_pixels.size());
+  for (int p : scoring_pixels) scoring.Add(maps.pixels[p], d[p], static_cast<float>(o.tolerance));
   std::vector<double> scores(candidates.size());
   size_t best = 0;
   for (size_t c = 0; c < candidates.size(); ++c) {
-    const float hx = static_cast<float>(candidates[c].x()), hy = static_cast<float>(candidates[c].y());
-    int w = 0;
-    for (size_t i = 0; i < su.size(); ++i) {
-      const float dx = hx - su[i], dy = hy - sv[i], r2 = dx * dx + dy * dy;
-      w += (r2 > lo2[i]) & (r2 < hi2[i]);
-    }
-    scores[c] = w;
+    scores[c] = CountInBand(scoring, static_cast<float>(candidates[c].x()), static_cast<float>(candidates[c].y()));
     if (scores[c] > scores[best]) best = c;
   }
   // 5: refine the best, then the paper's mean and covariance (Eq. 2, 3).
-  out.point = Refine(maps.pixels, d, candidates[best], o.tolerance);
-  out.inliers = CountAgreeing(maps.pixels, d, out.point, o.tolerance);
+  out.point = Refine(all, candidates[best]);
+  out.inliers = CountInBand(all, static_cast<float>(out.point.x()), static_cast<float>(out.point.y()));
   out.confidence = static_cast<double>(out.inliers) / n_pix;
   WeightedSpread(candidates, scores, out.mean, out.covariance);
   return out;
@@ -152,8 +125,9 @@ std::vector<VotedKeypoint> VoteKeypointsByDistance(const KeypointMaps& maps, con
   options.Check();
   CheckKeypointMaps(maps, true, false);
   const PixelBox box = BoxOf(maps.pixels);
+  const std::vector<int> scoring = ScoringPixels(maps.pixel_count(), options);
   std::vector<VotedKeypoint> out;
-  for (int k = 0; k < maps.keypoints; ++k) out.push_back(VoteOne(maps, k, options, box));
+  for (int k = 0; k < maps.keypoints; ++k) out.push_back(VoteOne(maps, k, options, box, scoring));
   return out;
 }
 

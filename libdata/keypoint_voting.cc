@@ -56,7 +56,9 @@ PixelBox BoxOf(const std::vector<Eigen::Vector2f>& pixels) {
   return b;
 }
 
-std::vector<int> ScoringPixels(int pixel_count, int score_pixels, Random& rng) {
+std::vector<int> ScoringPixels(int pixel_count, const VotingOptions& options) {
+  const int score_pixels = options.score_pixels;
+  Random rng = Random::For({options.seed, 0x5C0E, 0});  // three keys: apart from the keypoints' {seed, k}
   std::vector<int> idx;
   if (score_pixels == 0 || pixel_count <= score_pixels) {
     idx.resize(pixel_count);

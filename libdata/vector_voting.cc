@@ -23,57 +23,29 @@ bool LineIntersection(const Eigen::Vector2d& a, const Eigen::Vector2d& va, const
   return std::isfinite(x.x()) && std::isfinite(x.y());
 }
 
-struct PixelVectors {
-  std::vector<float> u, v, vx, vy;
-  void Add(const Eigen::Vector2f& p, float dx, float dy) {
-    u.push_back(p.x()), v.push_back(p.y()), vx.push_back(dx), vy.push_back(dy);
-  }
-  // Pixels whose vector points at h within the cosine threshold (PVNet's inlier test):
-  // dot > cos * r, without the sqrt (so the counting loop vectorises).
-  int Count(const Eigen::Vector2d& h, float cos_threshold, std::vector<int>* inliers = nullptr) const {
-    const float hx = static_cast<float>(h.x()), hy = static_cast<float>(h.y());
-    const float c2 = cos_threshold * cos_threshold;
-    const bool positive = cos_threshold >= 0;
-    auto in = [&](size_t i) {
-      const float dx = hx - u[i], dy = hy - v[i], dot = dx * vx[i] + dy * vy[i], r2 = dx * dx + dy * dy;
-      return positive ? (dot > 0) & (dot * dot > c2 * r2) : (dot >= 0) | (dot * dot < c2 * r2);
-    };
-    int count = 0;
-    if (!inliers) {
-      for (size_t i = 0; i < u.size(); ++i) count += in(i);
-      return count;
-    }
-    for (size_t i = 0; i < u.size(); ++i)
-      if (in(i)) inliers->push_back(static_cast<int>(i)), ++count;
-    return count;
-  }
-};
-
-// The point nearest (in squared distance) to the lines of the pixels `inliers`.
-bool NearestToLines(const PixelVectors& all, const std::vector<int>& inliers, Eigen::Vector2d& x) {
-  Eigen::Matrix2d a = Eigen::Matrix2d::Zero();
-  Eigen::Vector2d b = Eigen::Vector2d::Zero();
-  for (int i : inliers) {
-    const Eigen::Vector2d n(-all.vy[i], all.vx[i]), p(all.u[i], all.v[i]);
-    const Eigen::Matrix2d nn = n * n.transpose();
-    a += nn;
-    b += nn * p;
-  }
+// The point nearest (in squared distance) to the lines of the pixels pointing at x; false when
+// their lines are (nearly) parallel.
+bool NearestToLines(const VectorPixels& all, float cos_t, Eigen::Vector2d& x) {
+  double s[5];
+  PointingLineSums(all, static_cast<float>(x.x()), static_cast<float>(x.y()), cos_t, s);
+  Eigen::Matrix2d a;
+  a << s[0], s[1], s[1], s[2];
   if (!(a.determinant() > 1e-9 * (1 + a.trace() * a.trace()))) return false;
-  x = a.ldlt().solve(b);
+  x = x.cast<float>().cast<double>() + a.ldlt().solve(Eigen::Vector2d(s[3], s[4]));
   return true;
 }
 
-VotedKeypoint VoteOne(const KeypointMaps& maps, int k, const VotingOptions& o, const PixelBox& box) {
+VotedKeypoint VoteOne(const KeypointMaps& maps, int k, const VotingOptions& o, const PixelBox& box,
+                      const std::vector<int>& scoring_pixels) {
   const int n_pix = maps.pixel_count();
   Random rng = Random::For({o.seed, static_cast<uint64_t>(k)});
-  PixelVectors all;
+  VectorPixels all(n_pix);
   for (int p = 0; p < n_pix; ++p) {
     const size_t i = 2 * (static_cast<size_t>(p) * maps.keypoints + k);
     all.Add(maps.pixels[p], maps.vectors[i], maps.vectors[i + 1]);
   }
-  PixelVectors scoring;
-  for (int p : ScoringPixels(n_pix, o.score_pixels, rng)) scoring.Add(maps.pixels[p], all.vx[p], all.vy[p]);
+  VectorPixels scoring(scoring_pixels.size());
+  for (int p : scoring_pixels) scoring.Add(maps.pixels[p], all.vx[p], all.vy[p]);
   const float cos_t = static_cast<float>(o.inlier_cos);
 
   std::vector<Eigen::Vector2d> hyps;
@@ -88,7 +60,7 @@ VotedKeypoint VoteOne(const KeypointMaps& maps, int k, const VotingOptions& o, c
                             {all.vx[b], all.vy[b]}, h))
         continue;
       hyps.push_back(h);
-      counts.push_back(scoring.Count(h, cos_t));
+      counts.push_back(CountPointingAt(scoring, static_cast<float>(h.x()), static_cast<float>(h.y()), cos_t));
       if (best < 0 || counts.back() > counts[best]) best = static_cast<int>(hyps.size()) - 1;
     }
     if (best < 0) continue;
@@ -103,13 +75,10 @@ VotedKeypoint VoteOne(const KeypointMaps& maps, int k, const VotingOptions& o, c
   }
   // Least squares over the winner's inliers among all pixels, twice (inliers re-chosen).
   Eigen::Vector2d x = hyps[best];
-  for (int step = 0; step < 2; ++step) {
-    std::vector<int> inliers;
-    all.Count(x, cos_t, &inliers);
-    if (!NearestToLines(all, inliers, x)) break;
-  }
+  for (int step = 0; step < 2; ++step)
+    if (!NearestToLines(all, cos_t, x)) break;
   out.point = x;
-  out.inliers = all.Count(x, cos_t);
+  out.inliers = CountPointingAt(all, static_cast<float>(x.x()), static_cast<float>(x.y()), cos_t);
   out.confidence = static_cast<double>(out.inliers) / n_pix;
   // PVNet's uncertainty: the best-supported hypotheses weighted by their inlier counts.
   std::vector<int> order(hyps.size());
@@ -130,8 +99,9 @@ std::vector<VotedKeypoint> VoteKeypointsByVector(const KeypointMaps& maps, const
   options.Check();
   CheckKeypointMaps(maps, false, true);
   const PixelBox box = BoxOf(maps.pixels);
+  const std::vector<int> scoring = ScoringPixels(maps.pixel_count(), options);
   std::vector<VotedKeypoint> out;
-  for (int k = 0; k < maps.keypoints; ++k) out.push_back(VoteOne(maps, k, options, box));
+  for (int k = 0; k < maps.keypoints; ++k) out.push_back(VoteOne(maps, k, options, box, scoring));
   return out;
 }
 
