@@ -74,15 +74,44 @@ Pairs Associate(const std::vector<Eigen::Vector3d>& model, const Rigid3& pose, c
   return s;
 }
 
+// The median of q.z - p.z over the projective pairs (at any distance); false with fewer than
+// min_pairs of them.
+bool MedianDepthDifference(const std::vector<Eigen::Vector3d>& model, const Rigid3& pose, const DepthCloud& t,
+                           const Eigen::Matrix3d& K, int min_pairs, double& median) {
+  std::vector<double> dz;
+  for (const Eigen::Vector3d& x : model) {
+    const Eigen::Vector3d p = pose * x;
+    if (!(p.z() > 0)) continue;
+    const long u = std::lround(K(0, 0) * p.x() / p.z() + K(0, 2)), v = std::lround(K(1, 1) * p.y() / p.z() + K(1, 2));
+    if (u < 0 || v < 0 || u >= t.width || v >= t.height) continue;
+    const size_t i = static_cast<size_t>(v) * t.width + u;
+    if (t.valid[i]) dz.push_back(t.points[i].z() - p.z());
+  }
+  if (static_cast<int>(dz.size()) < std::max(min_pairs, 1)) return false;
+  std::nth_element(dz.begin(), dz.begin() + dz.size() / 2, dz.end());
+  median = dz[dz.size() / 2];
+  return std::isfinite(median);
+}
+
 }  // namespace
 
 IcpResult PointToPlaneIcp(const std::vector<Eigen::Vector3d>& model, const Rigid3& initial, const DepthCloud& target,
                           const Eigen::Matrix3d& K, const IcpOptions& o) {
   IcpResult out;
   out.cam_from_model = initial;
+  double dz = 0;
+  if (o.align_depth && initial.translation.z() > 0 && MedianDepthDifference(model, initial, target, K, o.min_pairs, dz)) {
+    // t + dz t / t_z: every point's depth moves by dz, the origin's projection stays.
+    out.cam_from_model.translation += dz / initial.translation.z() * initial.translation;
+    out.depth_shift = dz;
+  }
   auto threshold = [&](int step) { return std::max(o.min_distance, o.max_distance * std::pow(o.shrink, step)); };
-  Pairs s = Associate(model, initial, target, K, threshold(0));
-  if (s.count < o.min_pairs) return out;
+  Pairs s = Associate(model, out.cam_from_model, target, K, threshold(0));
+  if (s.count < o.min_pairs) {
+    out.cam_from_model = initial;  // nothing to refine against: the pose is left as given
+    out.depth_shift = 0;
+    return out;
+  }
   out.rms_before = s.Rms();
   out.pairs = s.count;
   out.rms_after = out.rms_before;

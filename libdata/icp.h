@@ -4,6 +4,10 @@
 // depth point of the pixel it projects to (rounded), if that pixel is in the mask, has depth and
 // a normal, and the two are closer than the step's threshold. Each step solves the linearised
 // sum ((R p + t - q) . n_q)^2 for a small camera-frame motion and applies it on the left.
+// First (align_depth), the pose slides along the ray through its origin by the median depth
+// difference of the projective pairs taken at any distance: keypoint PnP's error is mostly depth
+// (the object's apparent size), often more than the first pair threshold, which would otherwise
+// reject every pair and leave the PnP pose unrefined.
 #pragma once
 
 #include <Eigen/Core>
@@ -39,13 +43,15 @@ struct IcpOptions {
   // motions the depth cannot observe (a sphere's rotation) near zero.
   double damping = 1e-4;
   int min_pairs = 10;          // fewer pairs: stop (the result keeps the last good pose)
+  bool align_depth = true;     // slide along the ray by the median depth difference first
 };
 
 struct IcpResult {
   Rigid3 cam_from_model;
   int pairs = 0;             // at the result
   int iterations = 0;
-  double rms_before = -1;    // point-to-plane RMS (m) at the start; -1 when too few pairs
+  double depth_shift = 0;    // the depth alignment's shift along the ray (m, in z)
+  double rms_before = -1;    // point-to-plane RMS (m) at the (aligned) start; -1 when too few pairs
   double rms_after = -1;     // and at the result
 };
 

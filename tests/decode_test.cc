@@ -11,6 +11,7 @@
 #include "annotate/keypoint_pose.h"
 #include "formats/bop_io.h"
 #include "formats/npy.h"
+#include "libdata/icp.h"
 #include "libdata/random.h"
 #include "tests/test_util.h"
 #include "tools/pipelines/decode.h"
@@ -59,6 +60,44 @@ TEST(KeypointPnp, RecoversThePoseFromExactAndNoisyKeypoints) {
   EXPECT_THROW(SolveKeypointPose({model.begin(), model.begin() + 3}, {exact.begin(), exact.begin() + 3}, TestK(),
                                  PnpMethod::kEpnp),
                std::invalid_argument);
+}
+
+// ICP against the analytic depth of a sphere (r = 5 cm, 0.5 m away), starting 8 cm too far along
+// the ray (more than the 5 cm first pair threshold): the depth alignment brings every pair back
+// in reach; without it no pair is found and the pose stays where it started.
+TEST(Icp, DepthAlignmentRecoversADepthErrorBeyondThePairThreshold) {
+  const Eigen::Matrix3d k = TestK();
+  const Vector3d centre(0.01, -0.005, 0.5);
+  const double radius = 0.05;
+  ImageF depth(640, 480, 1, 0.f);
+  Image8 mask(640, 480, 1, 0);
+  for (int y = 0; y < 480; ++y)
+    for (int x = 0; x < 640; ++x) {  // ray (x, y) meets the sphere: |s d - c|^2 = r^2, nearest root
+      const Vector3d d((x - k(0, 2)) / k(0, 0), (y - k(1, 2)) / k(1, 1), 1);
+      const double a = d.squaredNorm(), b = -2 * d.dot(centre), c = centre.squaredNorm() - radius * radius;
+      const double disc = b * b - 4 * a * c;
+      if (disc <= 0) continue;
+      depth.at(x, y) = static_cast<float>((-b - std::sqrt(disc)) / (2 * a));  // z = s (d.z = 1)
+      mask.at(x, y) = 1;
+    }
+  const DepthCloud target = BackProjectDepth(depth, mask, k);
+  std::vector<Vector3d> model;  // the camera-facing half, model frame at the centre
+  Random rng(3);
+  while (model.size() < 2000) {
+    const Vector3d n = Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).normalized();
+    if (n.dot(-centre) > 0) model.push_back(radius * n);
+  }
+  const Rigid3 truth(Eigen::Matrix3d::Identity(), centre);
+  const Rigid3 start(Eigen::Matrix3d::Identity(), centre + 0.08 * centre / centre.z());
+  IcpOptions o;
+  const IcpResult aligned = PointToPlaneIcp(model, start, target, k, o);
+  EXPECT_GT(aligned.pairs, 500);
+  EXPECT_NEAR(aligned.depth_shift, -0.08, 0.01);
+  EXPECT_LT((aligned.cam_from_model.translation - truth.translation).norm(), 1e-3);
+  o.align_depth = false;
+  const IcpResult plain = PointToPlaneIcp(model, start, target, k, o);
+  EXPECT_EQ(plain.pairs, 0);
+  EXPECT_LT((plain.cam_from_model.translation - start.translation).norm(), 1e-12);
 }
 
 // One rendered dataset for the suite: 320x240 (f = 500 px: objects of 40-90 px), 2 scenes x 3
@@ -126,17 +165,14 @@ TEST_F(Decode, AddAccuracyAgainstNoiseAndTheGainOfIcp) {
                   decoder.c_str(), sigma, 100 * outliers, a.correct_pnp, a.n, a.correct, a.n, a.median_kp,
                   a.median_te_pnp, a.median_te);
       ASSERT_GE(a.n, 16);
-      // The bar (ADD < 0.1 d for >= 99 % at visib >= 0.5, with ICP) up to sigma 2 for both
-      // and sigma 5 for distance voting. Vector voting's errors lie along the pixels' rays, which
-      // for keypoints off the visible part is the radial direction: the object's apparent size
-      // and so its depth suffer, and PnP alone does worse than with distance voting.
+      // The bar (ADD < 0.1 d for >= 99 % at visib >= 0.5, with ICP) at every noise level
+      // of the curve for both decoders (ICP's depth alignment reaches PnP's depth errors). PnP
+      // alone: vector voting's errors lie along the pixels' rays, which for keypoints off the
+      // visible part is the radial direction: the object's apparent size and so its depth suffer.
       const bool distance = decoder == "distance";
+      EXPECT_GE(a.correct, 0.99 * a.n) << decoder << " sigma " << sigma;
       if (sigma <= 2) {
-        EXPECT_GE(a.correct, 0.99 * a.n) << decoder << " sigma " << sigma;
         EXPECT_GE(a.correct_pnp, (distance ? 0.99 : 0.9) * a.n) << decoder << " sigma " << sigma;
-      }
-      if (sigma == 5) {
-        EXPECT_GE(a.correct, (distance ? 0.99 : 0.9) * a.n) << decoder << " sigma " << sigma;
       }
       if (sigma > 0) {
         EXPECT_LT(a.median_te, 0.2 * a.median_te_pnp) << "ICP with depth should reduce the translation error";

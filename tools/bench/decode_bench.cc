@@ -39,7 +39,7 @@ def pairs(px):
     return a, b
 def distance_vote(px, dist):
     lo, hi = px.min(0), px.max(0); side = (hi - lo + 1).max(); diag = np.linalg.norm(hi - lo + 1)
-    win2 = max(3.0, 0.05 * diag) ** 2; out = []
+    win2 = max(3.0, 0.05 * diag) ** 2; out = []; s = subset(len(px))
     for k in range(dist.shape[1]):
         dk = dist[:, k]; a, b = pairs(px)
         pa, pb, ra, rb = px[a], px[b], dk[a], dk[b]
@@ -52,7 +52,7 @@ def distance_vote(px, dist):
         dens = ((H[:, None, :] - H[None, :, :]) ** 2).sum(-1) <= win2
         c = H[dens[np.argmax(dens.sum(1))]]
         c = c[(np.arange(min(len(c), CAND)) * len(c)) // min(len(c), CAND)]
-        s = subset(len(px)); sp, sd = px[s], dk[s]
+        sp, sd = px[s], dk[s]
         r = np.linalg.norm(c[:, None, :] - sp[None, :, :], axis=2)
         w = (np.abs(r - sd[None, :]) < TOL * np.maximum(sd, 1)[None, :]).sum(1)
         x = c[np.argmax(w)].astype(np.float64)
@@ -70,9 +70,9 @@ def count(h, p, v):
     dx = h[:, None, :] - p[None, :, :]
     return ((dx * v[None, :, :]).sum(-1) > COS * np.linalg.norm(dx, axis=2))
 def vector_vote(px, vec):
-    out = []
+    out = []; s = subset(len(px))
     for k in range(vec.shape[1]):
-        vk = vec[:, k, :]; s = subset(len(px)); sp, sv = px[s], vk[s]
+        vk = vec[:, k, :]; sp, sv = px[s], vk[s]
         best, best_n, total = None, -1, 0
         for _ in range(ROUNDS):
             a, b = pairs(px); va, vb = vk[a], vk[b]
