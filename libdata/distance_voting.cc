@@ -80,19 +80,32 @@ VotedKeypoint VoteOne(const KeypointMaps& maps, int k, const VotingOptions& o, c
     return Eigen::Vector2i(static_cast<int>((h.x() - lo.x()) / cell), static_cast<int>((h.y() - lo.y()) / cell));
   };
   const Eigen::Vector2i cells = cell_of(hi) + Eigen::Vector2i(1, 1);
-  std::vector<std::vector<int>> grid(static_cast<size_t>(cells.x()) * cells.y());
+  // The grid as one array sorted by cell (row-major): a row's 3 cells are one contiguous run.
+  std::vector<int> cell_id(hyps.size()), start(static_cast<size_t>(cells.x()) * cells.y() + 1, 0);
   for (size_t i = 0; i < hyps.size(); ++i) {
     const Eigen::Vector2i c = cell_of(hyps[i]);
-    grid[static_cast<size_t>(c.y()) * cells.x() + c.x()].push_back(static_cast<int>(i));
+    cell_id[i] = c.y() * cells.x() + c.x();
+    ++start[cell_id[i] + 1];
+  }
+  for (size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  std::vector<double> gx(hyps.size()), gy(hyps.size());
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (size_t i = 0; i < hyps.size(); ++i) {
+      const int at = fill[cell_id[i]]++;
+      gx[at] = hyps[i].x(), gy[at] = hyps[i].y();
+    }
   }
   int best_density = -1;
   size_t centre = 0;
   for (size_t i = 0; i < hyps.size(); ++i) {
-    const Eigen::Vector2i c = cell_of(hyps[i]);
+    const int cx = cell_id[i] % cells.x(), cy = cell_id[i] / cells.x();
+    const int x0 = std::max(0, cx - 1), x1 = std::min(cells.x() - 1, cx + 1);
     int density = 0;
-    for (int y = std::max(0, c.y() - 1); y <= std::min(cells.y() - 1, c.y() + 1); ++y)
-      for (int x = std::max(0, c.x() - 1); x <= std::min(cells.x() - 1, c.x() + 1); ++x)
-        for (int j : grid[static_cast<size_t>(y) * cells.x() + x]) density += (hyps[j] - hyps[i]).squaredNorm() <= w2;
+    for (int y = std::max(0, cy - 1); y <= std::min(cells.y() - 1, cy + 1); ++y) {
+      const int first = start[y * cells.x() + x0], last = start[y * cells.x() + x1 + 1];
+      density += CountWithin(gx.data() + first, gy.data() + first, last - first, hyps[i].x(), hyps[i].y(), w2);
+    }
     if (density > best_density) best_density = density, centre = i;
   }
   std::vector<Eigen::Vector2d> in_window;

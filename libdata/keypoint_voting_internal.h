@@ -44,6 +44,9 @@ int CountInBand(const DistanceBand& b, float hx, float hy);
 // sums = {J^T J xx, xy, yy, J^T r x, y}.
 void BandNormalEquations(const DistanceBand& b, float hx, float hy, double sums[5]);
 
+// How many of the n points (x, y) lie within sqrt(r2) of (hx, hy) (the sliding window's density).
+int CountWithin(const double* x, const double* y, int n, double hx, double hy, double r2);
+
 // Vector voting's pixels as float arrays: position and predicted unit vector.
 struct VectorPixels {
   std::vector<float> u, v, vx, vy;

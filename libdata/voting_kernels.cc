@@ -90,6 +90,15 @@ VectorPixels::VectorPixels(size_t reserve) {
   for (std::vector<float>* a : {&u, &v, &vx, &vy}) a->reserve(reserve);
 }
 
+GTFORGE_SIMD_CLONES int CountWithin(const double* x, const double* y, int n, double hx, double hy, double r2) {
+  int count = 0;
+  for (int i = 0; i < n; ++i) {
+    const double dx = x[i] - hx, dy = y[i] - hy;
+    count += dx * dx + dy * dy <= r2;
+  }
+  return count;
+}
+
 void VectorPixels::Add(const Eigen::Vector2f& p, float dx, float dy) {
   u.push_back(p.x()), v.push_back(p.y()), vx.push_back(dx), vy.push_back(dy);
 }
