@@ -10,10 +10,10 @@
 //      `window_px` (0: max(3, 0.05 * mask bbox diagonal)) is the window's centre; the
 //      hypotheses inside it are the candidates (at most `candidates`, evenly spaced);
 //   4. each candidate h is scored over the scoring pixels (all mask pixels, or a seeded subset of
-//      `score_pixels` when there are more): w(h) = #{p : |d_p - |h - p|| < tolerance * max(d_p, 1)}
+//      `score_pixels` when there are more, drawn once per instance for all keypoints): w(h) = #{p : |d_p - |h - p|| < tolerance * max(d_p, 1)}
 //      (the paper's Eq. 1 with its relative error);
 //   5. the best-scored candidate is refined by Gauss-Newton on sum (|x - p| - d_p)^2 over its
-//      inliers among all mask pixels (5 steps); mean and covariance are the paper's Eq. 2 and 3
+//      inliers among all mask pixels (at most 5 steps, until a step is under 1e-3 px); mean and covariance are the paper's Eq. 2 and 3
 //      (candidates weighted by w).
 // Vector voting (PVNet, clean-pvnet lib/csrc/ransac_voting: ransac_voting_layer_v3 and
 // estimate_voting_distribution_with_mean), per keypoint:
@@ -23,7 +23,9 @@
 //   max_rounds; refine by least squares over the winner's inliers among all mask pixels (the point
 //   nearest to their lines); covariance: the hypotheses weighted by their inlier counts about
 //   their weighted mean (PVNet's uncertainty estimate).
-// Both are deterministic from `seed` (one stream per keypoint) and need >= 2 mask pixels; maps
+// Both are deterministic from `seed` (one stream per keypoint, one for the scoring pixels) and
+// need >= 2 mask pixels. The loops over pixels run in float (libdata/voting_kernels.cc: AVX2 or
+// baseline clones with identical results); maps
 // with a non-finite value throw std::invalid_argument naming the pixel and keypoint.
 #pragma once
 
