@@ -133,7 +133,7 @@ GTFORGE_SIMD_CLONES int PointingLineSums(const VectorPixels& p, float hx, float 
   V8f acc[5] = {};
   V8i count = {};
   // Sums about h (the offset n.(p - h) = -n.(h - p) stays small), so float sums keep their digits.
-  auto block = [&](const float* pu, const float* pv, const float* pvx, const float* pvy, V8i real) {
+  auto block = [&](const float* pu, const float* pv, const float* pvx, const float* pvy, const V8i& real) {
     const V8f ex = Load8(pvx), ey = Load8(pvy), dx = hx - Load8(pu), dy = hy - Load8(pv);
     const V8f dot = dx * ex + dy * ey, r2 = dx * dx + dy * dy;
     const V8i in = real & (positive ? (dot > zero) & (dot * dot > c2 * r2) : (dot >= zero) | (dot * dot < c2 * r2));
