@@ -11,18 +11,25 @@ std::vector<double> Bop19VsdTaus() {
   return taus;
 }
 
-ImageF DepthToDistance(const ImageF& depth, const Eigen::Matrix3d& K) {
-  ImageF dist(depth.width, depth.height);
+DistanceImage DepthToDistance(const ImageF& depth, const Eigen::Matrix3d& K, double unit) {
+  DistanceImage dist(depth.width, depth.height);
   for (int v = 0; v < depth.height; ++v)
     for (int u = 0; u < depth.width; ++u) {
-      const double z = depth.at(u, v);
+      const double z = depth.at(u, v) * unit;
       const double x = (u - K(0, 2)) * z / K(0, 0), y = (v - K(1, 2)) * z / K(1, 1);
-      dist.at(u, v) = static_cast<float>(std::sqrt(x * x + y * y + z * z));
+      dist.at(u, v) = std::sqrt(x * x + y * y + z * z);
     }
   return dist;
 }
 
-std::vector<double> VsdErrors(const ImageF& dist_test, const ImageF& dist_est, const ImageF& dist_gt,
+DistanceImage TestDistance(const Image16& raw, double depth_scale, const Eigen::Matrix3d& K) {
+  ImageF depth_mm(raw.width, raw.height);
+  const float scale = static_cast<float>(depth_scale);
+  for (size_t k = 0; k < raw.data.size(); ++k) depth_mm.data[k] = static_cast<float>(raw.data[k]) * scale;
+  return DepthToDistance(depth_mm, K, 1e-3);
+}
+
+std::vector<double> VsdErrors(const DistanceImage& dist_test, const DistanceImage& dist_est, const DistanceImage& dist_gt,
                               const VsdParams& p) {
   if (dist_est.width != dist_test.width || dist_est.height != dist_test.height ||
       dist_gt.width != dist_test.width || dist_gt.height != dist_test.height)

@@ -210,9 +210,9 @@ for k in range(3):
 
 TEST(Vsd, HandCountedPixels) {
   // Distances per pixel: GT render, estimate render, test image (0 = no depth); diameter 1.
-  ImageF gt(6, 1), est(6, 1), test(6, 1);
-  const float g[] = {1.0f, 1.0f, 1.0f, 0.0f, 0.0f, 1.2f}, e[] = {1.0f, 1.1f, 0.0f, 2.0f, 1.5f, 1.2f},
-              t[] = {1.0f, 1.0f, 1.0f, 1.0f, 0.0f, 1.0f};
+  DistanceImage gt(6, 1), est(6, 1), test(6, 1);
+  const double g[] = {1.0, 1.0, 1.0, 0.0, 0.0, 1.2}, e[] = {1.0, 1.1, 0.0, 2.0, 1.5, 1.2},
+               t[] = {1.0, 1.0, 1.0, 1.0, 0.0, 1.0};
   for (int i = 0; i < 6; ++i) gt.data[i] = g[i], est.data[i] = e[i], test.data[i] = t[i];
   // 0: both visible, equal. 1: both visible (the estimate through visib_gt), 0.1 apart.
   // 2: GT only. 3: the estimate behind the scene (occluded). 4: estimate where the test has no
@@ -221,8 +221,35 @@ TEST(Vsd, HandCountedPixels) {
   ASSERT_EQ(errors.size(), 2u);
   EXPECT_DOUBLE_EQ(errors[0], (1 + 2) / 4.0);
   EXPECT_DOUBLE_EQ(errors[1], (0 + 2) / 4.0);
-  const ImageF empty(6, 1);
+  const DistanceImage empty(6, 1);
   EXPECT_EQ(VsdErrors(test, empty, empty, VsdParams{0.015, {0.05}, 1.0}), std::vector<double>{1.0});
+}
+
+// Distances are kept in double, as bop_toolkit keeps them: GT 0.9002 m and estimate 0.8522000010 m
+// are 0.29999999 diameters (0.16 m) apart, below tau 0.3; stored as float they would round to
+// 0.30000024 and the pixel would count as misaligned.
+TEST(Vsd, DistancesKeepDoublePrecisionAtTheTauBoundary) {
+  DistanceImage gt(1, 1), est(1, 1), test(1, 1);
+  gt.data[0] = 0.9002;
+  est.data[0] = 0.8522000009999999;
+  test.data[0] = 0.9002;
+  const double tau = 0.05 + 5 * 0.05;  // bop19's 0.3
+  ASSERT_LT(std::abs(gt.data[0] - est.data[0]) / 0.16, tau);
+  ASSERT_GE((static_cast<double>(static_cast<float>(gt.data[0])) - static_cast<float>(est.data[0])) / 0.16, tau);
+  EXPECT_EQ(VsdErrors(test, est, gt, VsdParams{0.015, {tau}, 0.16}), std::vector<double>{0.0});
+  // And the distance of a depth pixel is the double computation, not a float rounding of it.
+  ImageF depth(3, 1);
+  depth.data[2] = 1.0045544f;
+  Eigen::Matrix3d K;
+  K << 572.4, 0, 0.5, 0, 572.4, 0.25, 0, 0, 1;
+  const double z = 1.0045544f, x = 1.5 * z / 572.4, y = -0.25 * z / 572.4;
+  EXPECT_EQ(DepthToDistance(depth, K).data[2], std::sqrt(x * x + y * y + z * z));
+  // A depth PNG in mm as bop_toolkit holds it (float32 raw * float32 scale), then metres.
+  Image16 raw(3, 1);
+  raw.data[2] = 10045;
+  const double z_mm = static_cast<float>(10045.0f * 0.1f);
+  const double zm = z_mm * 1e-3, xm = 1.5 * zm / 572.4, ym = -0.25 * zm / 572.4;
+  EXPECT_EQ(TestDistance(raw, 0.1, K).data[2], std::sqrt(xm * xm + ym * ym + zm * zm));
 }
 
 // A box facing the camera on its optical axis: its silhouette is the front face's projection
@@ -243,7 +270,7 @@ TEST(Vsd, RenderedBoxAgainstAnalyticDistances) {
     const RayScene scene(lib, {MeshInstance{0, Rigid3(Matrix3d::Identity(), {0, 0, depth})}});
     return DepthToDistance(RenderFrame(scene, cam, Rigid3(), ro).depth, cam.K());
   };
-  const ImageF d_gt = render(z), d_est = render(z + dz);
+  const DistanceImage d_gt = render(z), d_est = render(z + dz);
   const double diameter = s * std::sqrt(3.0);
   const std::vector<double> taus = Bop19VsdTaus();
   const std::vector<double> errors = VsdErrors(d_gt, d_est, d_gt, VsdParams{0.015, taus, diameter});

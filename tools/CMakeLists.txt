@@ -54,8 +54,8 @@ if(GTFORGE_PYTHON)
                         "python3-dev pybind11-dev, as scripts/install-deps.sh does); or configure with "
                         "-DGTFORGE_PYTHON=OFF to build without it")
   endif()
-  set_target_properties(gtforge_data gtforge_formats gtforge_pipelines PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  pybind11_add_module(gtforge_python python/gtforge_module.cc python/keypoint_bindings.cc)
+  set_target_properties(gtforge_data gtforge_formats gtforge_render gtforge_pipelines PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  pybind11_add_module(gtforge_python python/gtforge_module.cc python/keypoint_bindings.cc python/render_bindings.cc)
   set_target_properties(gtforge_python PROPERTIES OUTPUT_NAME gtforge
                         LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
   target_link_libraries(gtforge_python PRIVATE gtforge_pipelines)

@@ -74,9 +74,7 @@ int BenchEvalPose(const EvalPoseBenchArgs& a) {
       for (const GtPose& g : im.gt)
         if (g.obj_id == e.obj_id) pairs.push_back({&im, &e, &g.cam_from_model});
     const Image16 raw = ReadPng16(im.depth_path);
-    ImageF depth(raw.width, raw.height);
-    for (size_t k = 0; k < raw.data.size(); ++k) depth.data[k] = static_cast<float>(raw.data[k] * im.camera.depth_scale * 1e-3);
-    test[&im] = {PixelRect{0, 0, raw.width, raw.height}, DepthToDistance(depth, im.camera.K)};
+    test[&im] = {PixelRect{0, 0, raw.width, raw.height}, TestDistance(raw, im.camera.depth_scale, im.camera.K)};
   }
   std::printf("eval pose: %s/%s, %d estimates on %zu images, %zu estimate-GT pairs, %dx%d, %d threads\n",
               a.dataset.c_str(), a.split.c_str(), a.estimates, in.images.size(), pairs.size(), in.width, in.height,

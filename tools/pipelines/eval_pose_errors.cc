@@ -62,32 +62,40 @@ PixelRect BallRect(const Eigen::Vector3d& c, double radius, const PinholeCamera&
   return r;
 }
 
-// The model alone at cam_from_model, rendered at K over the pixels its bounding ball can cover:
-// only those rays can hit it, so the distances equal a full-frame render's.
 }  // namespace
 
-RectDistance RenderModelDistance(const PoseEvalModels& m, int obj_id, const Rigid3& cam_from_model, const PinholeCamera& cam) {
-  RectDistance out;
-  out.rect = BallRect(cam_from_model.translation, m.radius.at(obj_id), cam);
+RectDepth RenderModelDepth(const MeshLibrary& library, int mesh, double radius, const Rigid3& cam_from_model,
+                           const PinholeCamera& cam) {
+  RectDepth out;
+  out.rect = BallRect(cam_from_model.translation, radius, cam);
   if (out.rect.empty()) return out;
   PinholeCamera crop = cam;
   crop.cx -= out.rect.x0;
   crop.cy -= out.rect.y0;
   crop.width = out.rect.width();
   crop.height = out.rect.height();
-  const RayScene scene(*m.library, {MeshInstance{m.mesh_index.at(obj_id), cam_from_model}});
+  const RayScene scene(library, {MeshInstance{mesh, cam_from_model}});
   RenderOptions ro;
   ro.rgb = false;
   ro.threads = 1;
-  out.dist = DepthToDistance(RenderFrame(scene, crop, Rigid3(), ro).depth, crop.K());
+  out.depth = RenderFrame(scene, crop, Rigid3(), ro).depth;
+  out.K = crop.K();
+  return out;
+}
+
+RectDistance RenderModelDistance(const PoseEvalModels& m, int obj_id, const Rigid3& cam_from_model, const PinholeCamera& cam) {
+  RectDepth d = RenderModelDepth(*m.library, m.mesh_index.at(obj_id), m.radius.at(obj_id), cam_from_model, cam);
+  RectDistance out;
+  out.rect = d.rect;
+  if (!d.rect.empty()) out.dist = DepthToDistance(d.depth, d.K);
   return out;
 }
 
 namespace {
 
 // `src` cut or zero-padded to `rect`.
-ImageF Place(const RectDistance& src, const PixelRect& rect) {
-  ImageF out(rect.width(), rect.height());
+DistanceImage Place(const RectDistance& src, const PixelRect& rect) {
+  DistanceImage out(rect.width(), rect.height());
   const PixelRect r{std::max(rect.x0, src.rect.x0), std::max(rect.y0, src.rect.y0), std::min(rect.x1, src.rect.x1),
                     std::min(rect.y1, src.rect.y1)};
   for (int y = r.y0; y < r.y1; ++y)
@@ -149,9 +157,7 @@ std::vector<std::vector<std::vector<PosePairErrors>>> ComputePoseErrors(const Po
         throw std::runtime_error(im.depth_path.string() + ": " + std::to_string(raw.width) + "x" +
                                  std::to_string(raw.height) + ", expected camera.json's " + std::to_string(in.width) +
                                  "x" + std::to_string(in.height));
-      ImageF depth(raw.width, raw.height);
-      for (size_t k = 0; k < raw.data.size(); ++k) depth.data[k] = static_cast<float>(raw.data[k] * im.camera.depth_scale * 1e-3);
-      test_dist = {PixelRect{0, 0, in.width, in.height}, DepthToDistance(depth, K)};
+      test_dist = {PixelRect{0, 0, in.width, in.height}, TestDistance(raw, im.camera.depth_scale, K)};
     }
     auto& im_out = out[i];
     im_out.resize(im.estimates.size());

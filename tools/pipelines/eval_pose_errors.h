@@ -44,9 +44,21 @@ struct PixelRect {
 // A distance image of `rect` (metres; 0 where nothing was hit or read).
 struct RectDistance {
   PixelRect rect;
-  ImageF dist;
+  DistanceImage dist;
 };
 
+// Mesh `mesh` of `library` alone at cam_from_model, rendered at `camera` over the pixels a ball
+// of `radius` (metres) about its origin can cover (one pixel of margin): camera z in metres,
+// 0 = no hit, and the K of that crop. Outside `rect` a full-frame render has no hit either.
+struct RectDepth {
+  PixelRect rect;
+  ImageF depth;
+  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
+};
+RectDepth RenderModelDepth(const MeshLibrary& library, int mesh, double radius, const Rigid3& cam_from_model,
+                           const PinholeCamera& camera);
+
+// RenderModelDepth of obj_id's model (radius: largest vertex norm) as a distance image.
 // The model alone at cam_from_model, rendered at `camera` (the frame's K and size) over the
 // pixels its bounding ball (largest vertex norm, one pixel of margin) can cover: only those rays
 // can hit it, so the distances equal a full-frame render's.

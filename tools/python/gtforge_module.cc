@@ -26,6 +26,7 @@ namespace py = pybind11;
 namespace gtforge {
 
 void AddKeypointBindings(py::module_& m);  // tools/python/keypoint_bindings.cc
+void AddRenderBindings(py::module_& m);    // tools/python/render_bindings.cc
 
 namespace {
 
@@ -117,6 +118,7 @@ PYBIND11_MODULE(gtforge, m) {
   m.doc() = "gtforge training core: ScanNet multi-view and BOP / SIXD datasets, the sampler, the ImVoxelNet, pose and "
             "fruxel encoders, keypoint targets and voting";
   AddKeypointBindings(m);
+  AddRenderBindings(m);
 
   py::class_<ImVoxelDataset>(m, "ImVoxelDataset",
                              "ImVoxelNet samples from `gtforge scannet images` / mmdet3d posed_images folders.\n"
