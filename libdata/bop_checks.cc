@@ -1,39 +1,31 @@
 #include "libdata/bop_checks.h"
 
 #include <cmath>
-#include <cstdio>
 
+#include "libdata/check_message.h"
 #include "libdata/rigid3.h"
 
 namespace gtforge {
 
-namespace {
-std::string Format(const char* fmt, double a, double b = 0) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, fmt, a, b);
-  return buf;
-}
-}  // namespace
-
 std::string RotationProblem(const Eigen::Matrix3d& r, double tolerance) {
   if (!r.allFinite()) return "R has a non-finite entry";
   const double det = r.determinant();
-  if (det < 0) return Format("R has det %.6g (a reflection, expected +1)", det);
+  if (det < 0) return CheckMessage("R has det %.6g (a reflection, expected +1)", det);
   const double e = RotationError(r);
-  if (e > tolerance) return Format("R is not orthonormal: max|R^T R - I| + |det R - 1| = %.3g (tolerance %.3g)", e, tolerance);
+  if (e > tolerance) return CheckMessage("R is not orthonormal: max|R^T R - I| + |det R - 1| = %.3g (tolerance %.3g)", e, tolerance);
   return "";
 }
 
 std::string IntrinsicsProblem(const Eigen::Matrix3d& k, int width, int height) {
   if (!k.allFinite()) return "K has a non-finite entry";
-  if (!(k(0, 0) > 0) || !(k(1, 1) > 0)) return Format("K has fx = %g, fy = %g (expected > 0)", k(0, 0), k(1, 1));
+  if (!(k(0, 0) > 0) || !(k(1, 1) > 0)) return CheckMessage("K has fx = %g, fy = %g (expected > 0)", k(0, 0), k(1, 1));
   if (k(1, 0) != 0 || k(2, 0) != 0 || k(2, 1) != 0 || k(2, 2) != 1)
     return "K's last row is not (0, 0, 1) or K(1,0) is not 0 (expected [fx s cx; 0 fy cy; 0 0 1])";
-  if (k(0, 1) != 0) return Format("K has skew %g (BOP cameras have 0)", k(0, 1));
+  if (k(0, 1) != 0) return CheckMessage("K has skew %g (BOP cameras have 0)", k(0, 1));
   const double aspect = k(0, 0) / k(1, 1);
-  if (aspect < 0.5 || aspect > 2) return Format("K has fx/fy = %.3g (expected 0.5..2)", aspect);
+  if (aspect < 0.5 || aspect > 2) return CheckMessage("K has fx/fy = %.3g (expected 0.5..2)", aspect);
   if (k(0, 2) < 0 || k(0, 2) > width || k(1, 2) < 0 || k(1, 2) > height)
-    return Format("K's principal point (%g, %g) lies outside the image", k(0, 2), k(1, 2));
+    return CheckMessage("K's principal point (%g, %g) lies outside the image", k(0, 2), k(1, 2));
   return "";
 }
 

@@ -137,11 +137,7 @@ VotedKeypoint VoteOne(const KeypointMaps& maps, int k, const VotingOptions& o, c
 std::vector<VotedKeypoint> VoteKeypointsByDistance(const KeypointMaps& maps, const VotingOptions& options) {
   options.Check();
   CheckKeypointMaps(maps, true, false);
-  const PixelBox box = BoxOf(maps.pixels);
-  const std::vector<int> scoring = ScoringPixels(maps.pixel_count(), options);
-  std::vector<VotedKeypoint> out;
-  for (int k = 0; k < maps.keypoints; ++k) out.push_back(VoteOne(maps, k, options, box, scoring));
-  return out;
+  return VoteEveryKeypoint(maps, options, VoteOne);
 }
 
 }  // namespace gtforge

@@ -22,6 +22,18 @@ PixelBox BoxOf(const std::vector<Eigen::Vector2f>& pixels);
 // drawn once per instance (the same for every keypoint) from its own stream of options.seed.
 std::vector<int> ScoringPixels(int pixel_count, const VotingOptions& options);
 
+// Both decoders' entry: vote_one(maps, k, options, box, scoring) for every keypoint k, on the
+// mask's box and one scoring subset per instance.
+template <typename VoteOne>
+std::vector<VotedKeypoint> VoteEveryKeypoint(const KeypointMaps& maps, const VotingOptions& options,
+                                             VoteOne vote_one) {
+  const PixelBox box = BoxOf(maps.pixels);
+  const std::vector<int> scoring = ScoringPixels(maps.pixel_count(), options);
+  std::vector<VotedKeypoint> out;
+  for (int k = 0; k < maps.keypoints; ++k) out.push_back(vote_one(maps, k, options, box, scoring));
+  return out;
+}
+
 // Two distinct pixel indices, at least `min_px` apart when the draw allows it (4 tries).
 void DrawPair(const std::vector<Eigen::Vector2f>& pixels, float min_px, Random& rng, int& a, int& b);
 

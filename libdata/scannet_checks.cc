@@ -3,22 +3,14 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 #include <unordered_map>
 
 #include "libdata/bop_checks.h"
+#include "libdata/check_message.h"
 #include "libdata/scannet_boxes.h"
 
 namespace gtforge {
-
-namespace {
-std::string Format(const char* fmt, double a, double b = 0) {
-  char buf[200];
-  std::snprintf(buf, sizeof buf, fmt, a, b);
-  return buf;
-}
-}  // namespace
 
 std::string AxisAlignProblem(const Eigen::Matrix4d& a, double tolerance) {
   if (!a.allFinite()) return "has a non-finite entry";
@@ -27,7 +19,7 @@ std::string AxisAlignProblem(const Eigen::Matrix4d& a, double tolerance) {
   const double z_mix = std::max({std::abs(a(0, 2)), std::abs(a(1, 2)), std::abs(a(2, 0)), std::abs(a(2, 1)),
                                  std::abs(a(2, 2) - 1)});
   if (z_mix > tolerance)
-    return Format("is not a rotation about z: entries (0,2) (1,2) (2,0) (2,1) (2,2)-1 reach %.3g (tolerance %.3g)", z_mix,
+    return CheckMessage("is not a rotation about z: entries (0,2) (1,2) (2,0) (2,1) (2,2)-1 reach %.3g (tolerance %.3g)", z_mix,
                   tolerance);
   const std::string r = RotationProblem(a.topLeftCorner<3, 3>(), tolerance);
   return r.empty() ? "" : "rotation: " + r;
@@ -39,7 +31,7 @@ std::string RigidPoseProblem(const Eigen::Matrix4d& m, double tolerance) {
   const std::string r = RotationProblem(m.topLeftCorner<3, 3>(), tolerance);
   if (!r.empty()) return "rotation: " + r;
   const double t = m.topRightCorner<3, 1>().norm();
-  if (t > 1000) return Format("translation is %.4g m from the origin (expected metres, < 1 km)", t);
+  if (t > 1000) return CheckMessage("translation is %.4g m from the origin (expected metres, < 1 km)", t);
   return "";
 }
 
