@@ -1,212 +1,219 @@
-"""Render scene 0, frame 0 of a gtforge "path" spec with Blender Cycles and compare (not CI).
+#!/usr/bin/python3
+"""gtforge render mode "path" against Blender Cycles on the same frame (a measurement, not a CI test).
 
-Run with Debian's Blender (apt-get install blender; 3.4 in Debian 12), headless:
+Needs Debian's Blender (a measurement tool, not a gtforge dependency: `apt-get install blender`,
+3.4.1 in Debian 12; it runs headless with `blender -b`), numpy and PIL (Debian's /usr/bin/python3).
 
-  gtforge render --spec samples/scene_path.json --output /tmp/cmp/gtforge --overwrite
-  blender -b --python scripts/cycles_compare.py -- \
-      --spec samples/scene_path.json --dataset /tmp/cmp/gtforge --out /tmp/cmp --spp 50
+  /usr/bin/python3 scripts/cycles_compare.py --spec samples/scene_path.json --out /tmp/cmp
 
-It rebuilds the frame in Blender from what gtforge wrote (scene_camera.json: K and the
-world-to-camera pose; scene_gt.json: every annotated object's pose; models/*.ply) plus the
-spec (support plane, lights, environment colour, materials), renders it with Cycles at the
-same resolution, then prints per-object mean colour differences (over gtforge's mask_visib)
-and writes diff.png (|Cycles - gtforge| x 4) and cycles.png to --out.
-
-Known differences, by construction:
-- distractors are not in the BOP output, so the spec should have "num_distractors": 0 (the
-  script warns otherwise); their pixels are excluded from the object means anyway;
-- per-object material draws (roughness_range, metallic_range, color_jitter) are not written by
-  gtforge; the script uses the middle of each range and no jitter, so use fixed values;
-- light units: gtforge point/spot intensity I (W/sr) -> Blender power 4 pi I (W); gtforge quad
-  radiance L -> Blender area light power L * pi * area (W); Blender spot blend = falloff / cone;
-- Cycles' Principled v1 uses multiple-scattering GGX and its own Fresnel; gtforge uses
-  single-scattering GGX (a few per cent darker rough metals) and Schlick with f90;
-- Cycles uses Filmic by default: the script sets the view transform to Standard (plain sRGB).
+1. Writes OUT/spec_full.json: the spec with one scene of one frame, no distractors (gtforge does
+   not export their poses), every material range at its middle and no colour jitter (the
+   per-object draws are not exported either), spp = --spp; model paths made absolute.
+2. Renders it with gtforge into OUT/gtforge (timed: the whole command, ground truth included).
+3. Rebuilds the frame in Blender (scripts/cycles_scene.py: camera from scene_camera.json, objects
+   from scene_gt.json + models/*.ply, support, lights, environment and materials from the spec)
+   and renders it with Cycles: CPU, --spp samples, the same bounces and clamp, no adaptive
+   sampling, no denoiser, box pixel filter, view transform Standard, the same exposure, the same
+   threads (timed: bpy.ops.render.render, scene sync and BVH included, Blender's start-up not).
+4. Prints per-object mean linear colours over gtforge's mask_visib (and the support plane's
+   visible pixels), writes OUT/side_by_side.png (gtforge | Cycles | |difference| x 4) and
+   OUT/diff.png.
+5. Noise (unless --no-noise), at --noise-scale of the resolution: the RMSE (sRGB in [0, 1], all
+   pixels and channels) of Cycles at --spp against a Cycles reference at --ref-spp (another seed),
+   and of gtforge at --noise-spp against a gtforge reference at --ref-spp. gtforge's n-sample image
+   is a prefix of its reference (same per-pixel streams), so its error is RMSE / sqrt(1 - n / N);
+   Cycles' reference is independent, so its error is RMSE / sqrt(1 + n / N). The gtforge spp with
+   Cycles' error follows from error ~ 1 / sqrt(spp); gtforge is then timed at that spp at full size.
+Method, unit conversions and the measured differences: docs/path_tracer.md.
 """
+import argparse
+import copy
 import json
 import math
 import os
+import re
+import subprocess
 import sys
+import time
 
-import bpy
 import numpy as np
-from mathutils import Matrix
+from PIL import Image
+
+HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-def args():
-    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
-    out = {"--spp": "50", "--scene": "0", "--frame": "0"}
-    for k, v in zip(argv[::2], argv[1::2]):
-        out[k] = v
-    for k in ("--spec", "--dataset", "--out"):
-        if k not in out:
-            sys.exit("usage: blender -b --python cycles_compare.py -- --spec S --dataset D --out O [--spp N]")
-    return out
+def comparison_spec(spec, spec_dir, spp, scale=1.0, lambert=False):
+    s = copy.deepcopy(spec)
+    s["scenes"], s["frames_per_scene"] = 1, 1
+    s.pop("distractors", None)
+    s.get("placement", {})["num_distractors"] = 0
+    for holder in s["models"] + [s.get("support", {})]:
+        if "path" in holder:
+            holder["path"] = os.path.join(spec_dir, holder["path"])
+        if "texture" in holder:
+            holder["texture"] = os.path.join(spec_dir, holder["texture"])
+        m = holder.get("material", {})
+        for key in ("roughness", "metallic"):
+            if key + "_range" in m:
+                m[key] = 0.5 * sum(m.pop(key + "_range"))
+        m.pop("color_jitter", None)
+        if lambert:  # the light-unit check: every surface exactly Lambert in both renderers
+            holder["material"] = {"roughness": 1.0, "metallic": 0.0, "specular": 0.0}
+    env = s["render"].get("environment", {})
+    if "map" in env:
+        env["map"] = os.path.join(spec_dir, env["map"])
+    if s.get("background", {}).get("images"):
+        sys.exit("background.images: not rebuilt in Blender; use a background colour for the comparison")
+    for m in s["models"]:  # what the BOP export does not carry
+        if not m.get("path", "").endswith(".ply") and not m.get("material", {}).get("roughness"):
+            print("note: %s: the file's own metallic-roughness factors and normal maps are not rebuilt" % m["path"])
+    s["render"]["spp"] = spp
+    if scale != 1.0:
+        c = s["camera"]
+        K = list(c["K"])
+        K[0], K[4] = K[0] * scale, K[4] * scale
+        K[2], K[5] = (K[2] + 0.5) * scale - 0.5, (K[5] + 0.5) * scale - 0.5
+        c["K"], c["width"], c["height"] = K, round(c["width"] * scale), round(c["height"] * scale)
+    return s
 
 
-def mid(material, key, default):
-    if key in material:
-        return material[key]
-    if key + "_range" in material:
-        lo, hi = material[key + "_range"]
-        return 0.5 * (lo + hi)
-    return default
+def write_json(path, obj):
+    with open(path, "w") as f:
+        json.dump(obj, f, indent=1)
+    return path
 
 
-def principled(name, color, m):
-    mat = bpy.data.materials.new(name)
-    mat.use_nodes = True
-    bsdf = mat.node_tree.nodes["Principled BSDF"]
-    c = m.get("base_color", color)
-    bsdf.inputs["Base Color"].default_value = (c[0], c[1], c[2], 1)
-    bsdf.inputs["Roughness"].default_value = mid(m, "roughness", 0.5)
-    bsdf.inputs["Metallic"].default_value = mid(m, "metallic", 0.0)
-    bsdf.inputs["Specular"].default_value = m.get("specular", 0.5)
-    return mat
+def run_gtforge(a, spec_path, out):
+    cmd = [a.gtforge, "render", spec_path, "-o", out, "--overwrite", "-q", "-j", str(a.threads)]
+    start = time.perf_counter()
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    seconds = time.perf_counter() - start
+    if p.returncode:
+        sys.exit("gtforge failed (%d): %s\n%s" % (p.returncode, " ".join(cmd), p.stderr))
+    return seconds, os.path.join(out, "train_pbr", "000000")
 
 
-def srgb_to_linear(c):
+def run_cycles(a, spec_path, dataset, png, spp, seed):
+    cmd = [a.blender, "-b", "--factory-startup", "--python", os.path.join(HERE, "cycles_scene.py"), "--",
+           spec_path, dataset, png, str(spp), str(a.threads), str(seed)]
+    start = time.perf_counter()
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    wall = time.perf_counter() - start
+    m = re.search(r"^CYCLES_RESULT (.*)$", p.stdout, re.M)
+    if p.returncode or not m:
+        sys.exit("blender failed (%d): %s\n%s\n%s" % (p.returncode, " ".join(cmd), p.stdout[-3000:], p.stderr[-3000:]))
+    return json.loads(m.group(1))["render_s"], wall
+
+
+def load(path):
+    return np.asarray(Image.open(path).convert("RGB"), dtype=np.float64) / 255.0
+
+
+def to_linear(c):
     return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
 
 
-def load_png(path):
-    img = bpy.data.images.load(path)
-    w, h = img.size
-    px = np.array(img.pixels[:], dtype=np.float32).reshape(h, w, img.channels)[::-1, :, :3]
-    return px  # Blender gives display values in [0, 1] for 8-bit sRGB PNGs
+def rmse(a, b):
+    return float(np.sqrt(np.mean((a - b) ** 2)))
+
+
+def compare_frame(scene_dir, ours, theirs, out):
+    gts = json.load(open(os.path.join(scene_dir, "scene_gt.json")))["0"]
+    depth = np.asarray(Image.open(os.path.join(scene_dir, "depth", "000000.png")))
+    anything = depth > 0
+    objects = np.zeros(depth.shape, bool)
+    rows = []
+    for i, gt in enumerate(gts):
+        mask = np.asarray(Image.open(os.path.join(scene_dir, "mask_visib", "000000_%06d.png" % i))) > 127
+        objects |= mask
+        rows.append(("gt %d (obj %d)" % (i, gt["obj_id"]), mask))
+    rows.append(("support plane", anything & ~objects))
+    rows.append(("background", ~anything))
+    lin_a, lin_b = to_linear(ours), to_linear(theirs)
+    print("\nper-region mean linear RGB (gtforge vs Cycles), relative difference of the luminance:")
+    print("%-18s %7s  %-24s %-24s %8s" % ("region", "pixels", "gtforge", "cycles", "diff"))
+    lum = np.array([0.2126, 0.7152, 0.0722])
+    table = []
+    for name, mask in rows:
+        if mask.sum() == 0:
+            continue
+        ma, mb = lin_a[mask].mean(0), lin_b[mask].mean(0)
+        d = float((ma - mb) @ lum / max(mb @ lum, 1e-9))
+        table.append({"region": name, "pixels": int(mask.sum()), "gtforge": ma.tolist(), "cycles": mb.tolist(), "diff": d})
+        print("%-18s %7d  %-24s %-24s %+7.1f%%" % (name, mask.sum(), np.round(ma, 4), np.round(mb, 4), 100 * d))
+    diff = np.clip(np.abs(ours - theirs) * 4, 0, 1)
+    Image.fromarray((diff * 255).round().astype(np.uint8)).save(os.path.join(out, "diff.png"))
+    side = np.concatenate([ours, theirs, diff], axis=1)
+    Image.fromarray((side * 255).round().astype(np.uint8)).save(os.path.join(out, "side_by_side.png"))
+    print("image RMSE (sRGB, 0..1): %.4f   mean |difference| %.4f" % (rmse(ours, theirs), float(np.abs(ours - theirs).mean())))
+    return table
+
+
+def noise_study(a, spec, spec_dir, cycles_seconds_full):
+    out = os.path.join(a.out, "noise")
+    os.makedirs(out, exist_ok=True)
+    N = a.ref_spp
+    ref_spec = write_json(os.path.join(out, "spec_ref.json"), comparison_spec(spec, spec_dir, N, a.noise_scale))
+    g_ref_s, ref_dir = run_gtforge(a, ref_spec, os.path.join(out, "gtforge_ref"))
+    g_ref = load(os.path.join(ref_dir, "rgb", "000000.png"))
+    c_ref_s, _ = run_cycles(a, ref_spec, os.path.join(out, "gtforge_ref"), os.path.join(out, "cycles_ref.png"), N, 1)
+    c_s, _ = run_cycles(a, ref_spec, os.path.join(out, "gtforge_ref"), os.path.join(out, "cycles.png"), a.spp, 0)
+    c_err = rmse(load(os.path.join(out, "cycles.png")), load(os.path.join(out, "cycles_ref.png")))
+    c_err /= math.sqrt(1 + a.spp / N)
+    w, h = g_ref.shape[1], g_ref.shape[0]
+    print("\nnoise at %dx%d (RMSE of sRGB in [0, 1] against the same renderer at %d spp, reference noise removed):" % (w, h, N))
+    print("cycles  %4d spp: error %.4f  render %.2f s (reference %.1f s)" % (a.spp, c_err, c_s, c_ref_s))
+    per_sample = []
+    for n in a.noise_spp:
+        s, d = run_gtforge(a, write_json(os.path.join(out, "spec_%d.json" % n), comparison_spec(spec, spec_dir, n, a.noise_scale)),
+                           os.path.join(out, "gtforge_%d" % n))
+        err = rmse(load(os.path.join(d, "rgb", "000000.png")), g_ref) / math.sqrt(1 - n / N)
+        per_sample.append(err * math.sqrt(n))
+        print("gtforge %4d spp: error %.4f  command %.2f s" % (n, err, s))
+    sigma = float(np.median(per_sample))  # error = sigma / sqrt(spp)
+    match = max(1, math.ceil((sigma / c_err) ** 2))
+    print("gtforge error x sqrt(spp) = %.4f (spread %.4f..%.4f): Cycles' %d-spp error at %.1f spp -> %d spp" % (
+        sigma, min(per_sample), max(per_sample), a.spp, (sigma / c_err) ** 2, match))
+    s, _ = run_gtforge(a, write_json(os.path.join(out, "spec_match_full.json"), comparison_spec(spec, spec_dir, match)),
+                       os.path.join(out, "gtforge_match_full"))
+    print("full size: gtforge at %d spp %.2f s (whole command) vs Cycles at %d spp %.2f s (render only): %.2fx Cycles' time" % (
+        match, s, a.spp, cycles_seconds_full, s / cycles_seconds_full))
+    return {"cycles_error": c_err, "gtforge_sigma": sigma, "match_spp": match, "gtforge_match_s": s}
 
 
 def main():
-    a = args()
-    spec = json.load(open(a["--spec"]))
-    spec_dir = os.path.dirname(os.path.abspath(a["--spec"]))
-    scene_id, im_id = int(a["--scene"]), int(a["--frame"])
-    if spec.get("placement", {}).get("num_distractors", 0):
-        print("warning: the spec places distractors, which gtforge does not export; they are missing here")
-    split = spec.get("split", "train_pbr")
-    scene_dir = os.path.join(a["--dataset"], split, "%06d" % scene_id)
-    cam = json.load(open(os.path.join(scene_dir, "scene_camera.json")))[str(im_id)]
-    gts = json.load(open(os.path.join(scene_dir, "scene_gt.json")))[str(im_id)]
-    K = np.array(cam["cam_K"]).reshape(3, 3)
-    R = np.array(cam["cam_R_w2c"]).reshape(3, 3)
-    t = np.array(cam["cam_t_w2c"]) / 1000.0
-    W, H = spec["camera"]["width"], spec["camera"]["height"]
-
-    bpy.ops.wm.read_factory_settings(use_empty=True)
-    scene = bpy.context.scene
-    scene.render.engine = "CYCLES"
-    scene.cycles.samples = int(a["--spp"])
-    scene.cycles.use_denoising = False
-    scene.cycles.max_bounces = spec["render"].get("max_bounces", 4) + 1
-    scene.render.resolution_x, scene.render.resolution_y = W, H
-    scene.render.resolution_percentage = 100
-    scene.view_settings.view_transform = "Standard"
-    scene.view_settings.exposure = spec["render"].get("exposure", 0)
-
-    # Camera: OpenCV (x right, y down, z forward) -> Blender (x right, y up, -z forward).
-    world_from_cam = np.eye(4)
-    world_from_cam[:3, :3] = R.T
-    world_from_cam[:3, 3] = -R.T @ t
-    flip = np.diag([1, -1, -1, 1])
-    cam_data = bpy.data.cameras.new("cam")
-    cam_data.sensor_fit = "HORIZONTAL"
-    cam_data.sensor_width = 36.0
-    cam_data.lens = K[0, 0] * 36.0 / W
-    cam_data.shift_x = -(K[0, 2] - (W - 1) / 2.0) / W
-    cam_data.shift_y = (K[1, 2] - (H - 1) / 2.0) / W
-    cam_obj = bpy.data.objects.new("cam", cam_data)
-    cam_obj.matrix_world = Matrix((world_from_cam @ flip).tolist())
-    scene.collection.objects.link(cam_obj)
-    scene.camera = cam_obj
-
-    # Objects at their poses (cam_from_model -> world_from_model); models are in mm.
-    models = {m["obj_id"]: m for m in spec["models"]}
-    for i, gt in enumerate(gts):
-        ply = os.path.join(a["--dataset"], "models", "obj_%06d.ply" % gt["obj_id"])
-        bpy.ops.import_mesh.ply(filepath=ply)
-        obj = bpy.context.selected_objects[0]
-        cam_from_model = np.eye(4)
-        cam_from_model[:3, :3] = np.array(gt["cam_R_m2c"]).reshape(3, 3)
-        cam_from_model[:3, 3] = np.array(gt["cam_t_m2c"]) / 1000.0
-        obj.matrix_world = Matrix((world_from_cam @ cam_from_model @ np.diag([1e-3, 1e-3, 1e-3, 1])).tolist())
-        obj.data.materials.append(principled("obj%d" % i, (0.7, 0.7, 0.7), models[gt["obj_id"]].get("material", {})))
-
-    support = spec.get("support", {})
-    if support is not False and support.get("visible", True):
-        sx, sy = support.get("size", [1, 1])
-        bpy.ops.mesh.primitive_plane_add(size=1)
-        plane = bpy.context.selected_objects[0]
-        plane.scale = (sx, sy, 1)
-        plane.data.materials.append(principled("support", support.get("color", [0.55, 0.55, 0.5]), support.get("material", {})))
-
-    for i, l in enumerate(spec.get("lights", [{}])):
-        kind = l.get("type", "point")
-        color = l.get("color", [1, 1, 1])
-        intensity = l.get("intensity", 0.8)
-        pos = l.get("position", [0, 0, 2])
-        d = np.array(l.get("direction", [0, 0, -1]), dtype=float)
-        d /= np.linalg.norm(d)
-        if kind == "quad":
-            sx, sy = l.get("size", [0.3, 0.3])
-            data = bpy.data.lights.new("l%d" % i, "AREA")
-            data.shape = "RECTANGLE"
-            data.size, data.size_y = sx, sy
-            data.energy = intensity * math.pi * sx * sy
-        else:
-            data = bpy.data.lights.new("l%d" % i, "SPOT" if kind == "spot" else "POINT")
-            data.energy = 4 * math.pi * intensity
-            data.shadow_soft_size = 0.0
-            if kind == "spot":
-                data.spot_size = 2 * math.radians(l.get("cone_deg", 30))
-                data.spot_blend = l.get("falloff_deg", 5) / l.get("cone_deg", 30)
-        data.color = color
-        obj = bpy.data.objects.new("l%d" % i, data)
-        obj.location = pos
-        # Blender lights shine along their local -z.
-        obj.rotation_euler = Matrix.Identity(3).to_euler()
-        obj.rotation_mode = "QUATERNION"
-        from mathutils import Vector
-        obj.rotation_quaternion = Vector((0, 0, -1)).rotation_difference(Vector(d.tolist()))
-        scene.collection.objects.link(obj)
-
-    env = spec["render"].get("environment", {})
-    world = bpy.data.worlds.new("world")
-    world.use_nodes = True
-    bg = world.node_tree.nodes["Background"]
-    if "map" in env:
-        tex = world.node_tree.nodes.new("ShaderNodeTexEnvironment")
-        tex.image = bpy.data.images.load(os.path.join(spec_dir, env["map"]))
-        world.node_tree.links.new(tex.outputs["Color"], bg.inputs["Color"])
-        print("note: Blender's equirect u = 0.5 looks along -y; gtforge's u = 0 looks along +x (rotation differs)")
-    else:
-        c = env.get("color", [spec.get("ambient", 0.3)] * 3)
-        bg.inputs["Color"].default_value = (c[0], c[1], c[2], 1)
-    bg.inputs["Strength"].default_value = env.get("intensity", 1.0)
-    scene.world = world
-
-    os.makedirs(a["--out"], exist_ok=True)
-    cycles_png = os.path.join(a["--out"], "cycles.png")
-    scene.render.filepath = cycles_png
-    bpy.ops.render.render(write_still=True)
-
-    ours = load_png(os.path.join(scene_dir, "rgb", "%06d.png" % im_id))
-    theirs = load_png(cycles_png)
-    print("image RMSE (sRGB, 0..1): %.4f" % float(np.sqrt(np.mean((ours - theirs) ** 2))))
-    for i, gt in enumerate(gts):
-        mask_path = os.path.join(scene_dir, "mask_visib", "%06d_%06d.png" % (im_id, i))
-        mask = load_png(mask_path)[:, :, 0] > 0.5
-        if mask.sum() == 0:
-            continue
-        a_lin = srgb_to_linear(ours[mask]).mean(0)
-        b_lin = srgb_to_linear(theirs[mask]).mean(0)
-        print("gt %d obj %d: %6d px  gtforge %s  cycles %s  ratio %s" % (
-            i, gt["obj_id"], mask.sum(), np.round(a_lin, 4), np.round(b_lin, 4), np.round(a_lin / np.maximum(b_lin, 1e-6), 3)))
-    diff = np.clip(np.abs(ours - theirs) * 4, 0, 1)
-    img = bpy.data.images.new("diff", W, H)
-    img.pixels = np.concatenate([diff[::-1], np.ones((H, W, 1), np.float32)], axis=2).ravel().tolist()
-    img.filepath_raw = os.path.join(a["--out"], "diff.png")
-    img.file_format = "PNG"
-    img.save()
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--spec", default=os.path.join(HERE, "..", "samples", "scene_path.json"))
+    p.add_argument("--out", default="/tmp/cycles_compare")
+    p.add_argument("--gtforge", default=os.path.join(HERE, "..", "build", "tools", "gtforge"))
+    p.add_argument("--blender", default="blender")
+    p.add_argument("--spp", type=int, default=50, help="samples per pixel of both renders (default 50)")
+    p.add_argument("--threads", type=int, default=2, help="threads of both renderers")
+    p.add_argument("--scale", type=float, default=1.0, help="resolution scale of the comparison frame")
+    p.add_argument("--lambert", action="store_true",
+                   help="light-unit check: every material Lambert (specular 0, metallic 0; Cycles' Diffuse BSDF)")
+    p.add_argument("--no-noise", action="store_true", help="skip the noise-matching study")
+    p.add_argument("--noise-scale", type=float, default=0.5, help="resolution scale of the noise study")
+    p.add_argument("--ref-spp", type=int, default=512, help="spp of both noise references")
+    p.add_argument("--noise-spp", type=int, nargs="+", default=[8, 16, 32], help="gtforge spp of the noise study")
+    a = p.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    spec_dir = os.path.dirname(os.path.abspath(a.spec))
+    spec = json.load(open(a.spec))
+    if spec.get("render", {}).get("mode") != "path":
+        sys.exit("%s: expected render.mode \"path\"" % a.spec)
+    full = write_json(os.path.join(a.out, "spec_full.json"), comparison_spec(spec, spec_dir, a.spp, a.scale, a.lambert))
+    g_s, scene_dir = run_gtforge(a, full, os.path.join(a.out, "gtforge"))
+    c_s, c_wall = run_cycles(a, full, os.path.join(a.out, "gtforge"), os.path.join(a.out, "cycles.png"), a.spp, 0)
+    ours = load(os.path.join(scene_dir, "rgb", "000000.png"))
+    print("%dx%d, %d spp, %d threads: gtforge %.2f s (whole command), Cycles %.2f s (render; %.2f s with Blender's start-up)" % (
+        ours.shape[1], ours.shape[0], a.spp, a.threads, g_s, c_s, c_wall))
+    result = {"gtforge_s": g_s, "cycles_s": c_s, "cycles_wall_s": c_wall,
+              "regions": compare_frame(scene_dir, ours, load(os.path.join(a.out, "cycles.png")), a.out)}
+    if not a.no_noise:
+        result["noise"] = noise_study(a, spec, spec_dir, c_s)
+    write_json(os.path.join(a.out, "result.json"), result)
 
 
-main()
+if __name__ == "__main__":
+    main()

@@ -58,19 +58,24 @@ int BenchPath(const std::string& spec_path, int threads, int repeats, const std:
   const FrameBuffers fb = RenderFrame(scene, cam, pose, gt);
   std::vector<Eigen::Vector3f> origins, dirs;
   BounceRays(fb, cam, pose, origins, dirs);
-  const double raw_s = MedianSeconds(std::max(3, repeats), [&] { TraceRawIncoherentRays(scene, origins, dirs, threads); });
-  const double raw_rate = origins.size() / raw_s;
-  std::printf("raw Embree incoherent rays (rtcIntersect1, %zu diffuse bounce rays): %8.2f Mrays/s\n",
-              origins.size(), raw_rate / 1e6);
+  // Raw Embree is timed right before and right after each path-traced frame, so that the ratio
+  // compares the two under the same load (a shared machine's load moves within a run).
+  const auto raw_rate = [&] {
+    return origins.size() / MedianSeconds(3, [&] { TraceRawIncoherentRays(scene, origins, dirs, threads); });
+  };
+  std::printf("raw Embree incoherent rays: rtcIntersect1 of %zu diffuse bounce rays, timed before and after each frame\n",
+              origins.size());
   for (int spp : spps) {
     spec.render.spp = spp;
     PathTraceResult r;
     const DatasetGenerator g(spec);
+    const double raw_before = raw_rate();
     const double s = MedianSeconds(repeats, [&] { r = g.PathTraceRgb(plan, scene, 0, threads); }, 0);
+    const double raw = 0.5 * (raw_before + raw_rate());
     const double ray_rate = r.rays / s;
     std::printf("path tracer %4d spp: %8.3f s/frame  %7.3f Mpaths/s  %7.2f Mrays/s (%.2f rays/path)  "
-                "ratio to raw Embree %.3f  noise %.4f\n",
-                spp, s, r.paths / s / 1e6, ray_rate / 1e6, double(r.rays) / r.paths, ray_rate / raw_rate, r.noise);
+                "raw Embree %7.2f Mrays/s  ratio %.3f  noise %.4f\n",
+                spp, s, r.paths / s / 1e6, ray_rate / 1e6, double(r.rays) / r.paths, raw / 1e6, ray_rate / raw, r.noise);
   }
   return 0;
 }
