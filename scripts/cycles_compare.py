@@ -23,7 +23,8 @@ Needs Debian's Blender (a measurement tool, not a gtforge dependency: `apt-get i
    and of gtforge at --noise-spp against a gtforge reference at --ref-spp. gtforge's n-sample image
    is a prefix of its reference (same per-pixel streams), so its error is RMSE / sqrt(1 - n / N);
    Cycles' reference is independent, so its error is RMSE / sqrt(1 + n / N). The gtforge spp with
-   Cycles' error follows from error ~ 1 / sqrt(spp); gtforge is then timed at that spp at full size.
+   Cycles' error is interpolated (log-log) between the two nearest measured spp, its error measured
+   there, then gtforge at that spp and Cycles at --spp are timed at full size, alternating.
 Method, unit conversions and the measured differences: docs/path_tracer.md.
 """
 import argparse
@@ -149,7 +150,7 @@ def compare_frame(scene_dir, ours, theirs, out):
     return table
 
 
-def noise_study(a, spec, spec_dir, cycles_seconds_full):
+def noise_study(a, spec, spec_dir):
     out = os.path.join(a.out, "noise")
     os.makedirs(out, exist_ok=True)
     N = a.ref_spp
@@ -163,22 +164,34 @@ def noise_study(a, spec, spec_dir, cycles_seconds_full):
     w, h = g_ref.shape[1], g_ref.shape[0]
     print("\nnoise at %dx%d (RMSE of sRGB in [0, 1] against the same renderer at %d spp, reference noise removed):" % (w, h, N))
     print("cycles  %4d spp: error %.4f  render %.2f s (reference %.1f s)" % (a.spp, c_err, c_s, c_ref_s))
-    per_sample = []
+    errors = {}
     for n in a.noise_spp:
         s, d = run_gtforge(a, write_json(os.path.join(out, "spec_%d.json" % n), comparison_spec(spec, spec_dir, n, a.noise_scale)),
                            os.path.join(out, "gtforge_%d" % n))
-        err = rmse(load(os.path.join(d, "rgb", "000000.png")), g_ref) / math.sqrt(1 - n / N)
-        per_sample.append(err * math.sqrt(n))
-        print("gtforge %4d spp: error %.4f  command %.2f s" % (n, err, s))
-    sigma = float(np.median(per_sample))  # error = sigma / sqrt(spp)
-    match = max(1, math.ceil((sigma / c_err) ** 2))
-    print("gtforge error x sqrt(spp) = %.4f (spread %.4f..%.4f): Cycles' %d-spp error at %.1f spp -> %d spp" % (
-        sigma, min(per_sample), max(per_sample), a.spp, (sigma / c_err) ** 2, match))
-    s, _ = run_gtforge(a, write_json(os.path.join(out, "spec_match_full.json"), comparison_spec(spec, spec_dir, match)),
-                       os.path.join(out, "gtforge_match_full"))
-    print("full size: gtforge at %d spp %.2f s (whole command) vs Cycles at %d spp %.2f s (render only): %.2fx Cycles' time" % (
-        match, s, a.spp, cycles_seconds_full, s / cycles_seconds_full))
-    return {"cycles_error": c_err, "gtforge_sigma": sigma, "match_spp": match, "gtforge_match_s": s}
+        errors[n] = rmse(load(os.path.join(d, "rgb", "000000.png")), g_ref) / math.sqrt(1 - n / N)
+        print("gtforge %4d spp: error %.4f  command %.2f s" % (n, errors[n], s))
+    # error ~ spp^slope between the two measured spp nearest to Cycles' error (log-log interpolation)
+    spps = sorted(errors, key=lambda n: abs(math.log(errors[n] / c_err)))[:2]
+    n0, n1 = sorted(spps)
+    slope = math.log(errors[n1] / errors[n0]) / math.log(n1 / n0)
+    match = max(1, math.ceil(n0 * (c_err / errors[n0]) ** (1 / slope)))
+    s, d = run_gtforge(a, write_json(os.path.join(out, "spec_match.json"), comparison_spec(spec, spec_dir, match, a.noise_scale)),
+                       os.path.join(out, "gtforge_match"))
+    err = rmse(load(os.path.join(d, "rgb", "000000.png")), g_ref) / math.sqrt(1 - match / N)
+    print("error ~ spp^%.3f between %d and %d spp: Cycles' %d-spp error at %d spp; measured there: %.4f (Cycles %.4f)" % (
+        slope, n0, n1, a.spp, match, err, c_err))
+    # Full size, alternating gtforge and Cycles so that both see the same load; medians.
+    match_spec = write_json(os.path.join(out, "spec_match_full.json"), comparison_spec(spec, spec_dir, match))
+    g_times, c_times = [], []
+    for _ in range(a.time_repeats):
+        g_times.append(run_gtforge(a, match_spec, os.path.join(out, "gtforge_match_full"))[0])
+        c_times.append(run_cycles(a, match_spec, os.path.join(out, "gtforge_match_full"), os.path.join(out, "cycles_full.png"), a.spp, 0)[0])
+    g_med, c_med = float(np.median(g_times)), float(np.median(c_times))
+    print("full size, alternating, median of %d: gtforge %d spp %.2f s (whole command; runs %s) vs Cycles %d spp %.2f s "
+          "(render only; runs %s): %.2fx Cycles' time" % (a.time_repeats, match, g_med, ["%.1f" % t for t in g_times], a.spp,
+                                                         c_med, ["%.1f" % t for t in c_times], g_med / c_med))
+    return {"cycles_error": c_err, "gtforge_errors": errors, "match_spp": match, "match_error": err,
+            "gtforge_match_s": g_times, "cycles_s": c_times}
 
 
 def main():
@@ -195,7 +208,8 @@ def main():
     p.add_argument("--no-noise", action="store_true", help="skip the noise-matching study")
     p.add_argument("--noise-scale", type=float, default=0.5, help="resolution scale of the noise study")
     p.add_argument("--ref-spp", type=int, default=512, help="spp of both noise references")
-    p.add_argument("--noise-spp", type=int, nargs="+", default=[8, 16, 32], help="gtforge spp of the noise study")
+    p.add_argument("--noise-spp", type=int, nargs="+", default=[16, 32, 64], help="gtforge spp of the noise study")
+    p.add_argument("--time-repeats", type=int, default=2, help="alternating full-size timings of the matched pair")
     a = p.parse_args()
     os.makedirs(a.out, exist_ok=True)
     spec_dir = os.path.dirname(os.path.abspath(a.spec))
@@ -211,7 +225,7 @@ def main():
     result = {"gtforge_s": g_s, "cycles_s": c_s, "cycles_wall_s": c_wall,
               "regions": compare_frame(scene_dir, ours, load(os.path.join(a.out, "cycles.png")), a.out)}
     if not a.no_noise:
-        result["noise"] = noise_study(a, spec, spec_dir, c_s)
+        result["noise"] = noise_study(a, spec, spec_dir)
     write_json(os.path.join(a.out, "result.json"), result)
 
 
