@@ -169,7 +169,7 @@ def add_world(scene, spec, spec_dir):
     nodes, links = world.node_tree.nodes, world.node_tree.links
     env_bg = nodes["Background"]
     env_bg.inputs["Strength"].default_value = env.get("intensity", 1.0)  # radiance = colour x strength
-    if "map" in env:  # Blender u = -phi / 2 pi; gtforge u = (phi - rotation) / 2 pi: mirror y, then rotate
+    if "map" in env:  # Cycles u = 0.5 - phi / 2 pi; gtforge u = (phi - rotation) / 2 pi: mirror y, rotate by pi + rotation
         tex = nodes.new("ShaderNodeTexEnvironment")
         tex.image = bpy.data.images.load(os.path.join(spec_dir, env["map"]))
         tex.image.colorspace_settings.name = "Linear"
@@ -177,7 +177,7 @@ def add_world(scene, spec, spec_dir):
         coord, mapping = nodes.new("ShaderNodeTexCoord"), nodes.new("ShaderNodeMapping")
         mapping.vector_type = "VECTOR"
         mapping.inputs["Scale"].default_value = (1, -1, 1)
-        mapping.inputs["Rotation"].default_value = (0, 0, math.radians(env.get("rotation_deg", 0)))
+        mapping.inputs["Rotation"].default_value = (0, 0, math.pi + math.radians(env.get("rotation_deg", 0)))
         links.new(coord.outputs["Generated"], mapping.inputs["Vector"])
         links.new(mapping.outputs["Vector"], tex.inputs["Vector"])
         links.new(tex.outputs["Color"], env_bg.inputs["Color"])
