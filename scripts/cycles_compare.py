@@ -66,8 +66,9 @@ def comparison_spec(spec, spec_dir, spp, scale=1.0, lambert=False):
     if s.get("background", {}).get("images"):
         sys.exit("background.images: not rebuilt in Blender; use a background colour for the comparison")
     for m in s["models"]:  # what the BOP export does not carry
-        if not m.get("path", "").endswith(".ply") and not m.get("material", {}).get("roughness"):
-            print("note: %s: the file's own metallic-roughness factors and normal maps are not rebuilt" % m["path"])
+        if not m["path"].endswith(".ply"):
+            print("note: %s: its own metallic-roughness factors (unless the spec overrides them) and "
+                  "normal / bump maps are not rebuilt in Blender" % os.path.basename(m["path"]))
     s["render"]["spp"] = spp
     if scale != 1.0:
         c = s["camera"]
