@@ -314,6 +314,42 @@ LightSpec ParseLight(const Node& l) {
   return light;
 }
 
+// An equirect .exr / .hdr radiance map (its texels are checked when the renderer loads it).
+std::string RadianceMapFile(const Node& n, const fs::path& base_dir) {
+  const std::string path = n.File(base_dir);
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext != ".exr" && ext != ".hdr") n.Fail("expected an equirect .exr or .hdr file, got " + Quote(ext));
+  return path;
+}
+
+void ParseEnvironment(const Node& e, const fs::path& base_dir, EnvironmentSpec& env) {
+  e.Object({"color", "map", "maps", "intensity", "intensity_range", "rotation_deg", "rotation_deg_range"});
+  if (e.Has("color") + e.Has("map") + e.Has("maps") > 1) e.Fail("give one of color, map or maps");
+  if (e.Has("intensity") && e.Has("intensity_range")) e.Fail("give intensity or intensity_range, not both");
+  if (e.Has("rotation_deg") && e.Has("rotation_deg_range")) e.Fail("give rotation_deg or rotation_deg_range, not both");
+  if (e.Has("color")) {
+    const Node c = e["color"];
+    c.Numbers(3);
+    Eigen::Vector3f v;
+    for (int i = 0; i < 3; ++i) v[i] = static_cast<float>(c.At(i).InRange(0, kMaxIntensity));
+    env.color = v;
+  }
+  if (e.Has("map")) env.maps = {RadianceMapFile(e["map"], base_dir)};
+  if (e.Has("maps")) {
+    const Node maps = e["maps"];
+    if (maps.Array() == 0) maps.Fail("expected at least one map, got []");
+    for (size_t i = 0; i < maps.Array(); ++i) env.maps.push_back(RadianceMapFile(maps.At(i), base_dir));
+  }
+  if (e.Has("intensity")) env.intensity = e["intensity"].InRange(0, kMaxIntensity);
+  if (e.Has("intensity_range")) env.intensity_range = Range(e["intensity_range"], 0, kMaxIntensity);
+  if (e.Has("rotation_deg")) env.rotation_deg = e["rotation_deg"].InRange(-360, 360);
+  if (e.Has("rotation_deg_range")) {
+    if (env.maps.empty()) e["rotation_deg_range"].Fail("needs map or maps (a uniform environment has no rotation)");
+    env.rotation_deg_range = Range(e["rotation_deg_range"], -360, 360);
+  }
+}
+
 void ParseRender(const Node& n, const fs::path& base_dir, RenderSpec& r) {
   const std::vector<std::string> path_keys = {"spp", "max_bounces", "exposure", "clamp", "denoise",
                                               "environment", "lens", "sensor_noise"};
@@ -354,26 +390,7 @@ void ParseRender(const Node& n, const fs::path& base_dir, RenderSpec& r) {
     if (sn.Has("read")) r.noise_read = sn["read"].Double(0, 1, false, false);
     if (sn.Has("shot")) r.noise_shot = sn["shot"].Double(0, 1, false, false);
   }
-  if (n.Has("environment")) {
-    const Node e = n["environment"];
-    e.Object({"color", "map", "intensity", "rotation_deg"});
-    if (e.Has("color") && e.Has("map")) e.Fail("give color or map, not both");
-    if (e.Has("color")) {
-      const Node c = e["color"];
-      c.Numbers(3);
-      Eigen::Vector3f v;
-      for (int i = 0; i < 3; ++i) v[i] = static_cast<float>(c.At(i).InRange(0, kMaxIntensity));
-      r.environment.color = v;
-    }
-    if (e.Has("map")) {
-      r.environment.map = e["map"].File(base_dir);
-      std::string ext = fs::path(r.environment.map).extension().string();
-      std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-      if (ext != ".exr" && ext != ".hdr") e["map"].Fail("expected an equirect .exr or .hdr file, got " + Quote(ext));
-    }
-    if (e.Has("intensity")) r.environment.intensity = e["intensity"].InRange(0, kMaxIntensity);
-    if (e.Has("rotation_deg")) r.environment.rotation_deg = e["rotation_deg"].InRange(-360, 360);
-  }
+  if (n.Has("environment")) ParseEnvironment(n["environment"], base_dir, r.environment);
 }
 
 }  // namespace

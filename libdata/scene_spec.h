@@ -96,12 +96,16 @@ struct BackgroundSpec {
   std::vector<std::string> images;  // if set, one drawn per frame, resized to the image
 };
 
-// Distant light of render mode "path": a uniform colour or an equirect map (z up, u = 0 at +x).
+// Distant light of render mode "path": a uniform colour or equirect maps (z up, u = 0 at +x).
+// Per scene, one map is drawn from `maps` and rotation / intensity from their ranges (seeded
+// by seed and scene); one map and fixed values are the same for every scene.
 struct EnvironmentSpec {
   std::optional<Eigen::Vector3f> color;  // radiance; default: the spec's ambient as grey
-  std::string map;                       // .exr / .hdr, linear RGB radiance
+  std::vector<std::string> maps;         // .exr / .hdr, linear RGB radiance ("map": one)
   double intensity = 1;
+  std::optional<Eigen::Vector2d> intensity_range;     // instead of intensity
   double rotation_deg = 0;               // about world z
+  std::optional<Eigen::Vector2d> rotation_deg_range;  // instead of rotation_deg
 };
 
 enum class RenderMode { kFast, kPath };

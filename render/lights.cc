@@ -9,20 +9,29 @@ namespace gtforge {
 Environment::Environment(const Eigen::Vector3f& radiance)
     : uniform_(radiance.cwiseMax(0.0f)), black_(!(uniform_.maxCoeff() > 0)) {}
 
-Environment::Environment(ImageF map, float intensity, float rotation_rad)
-    : map_(std::move(map)), rotation_(rotation_rad) {
-  std::vector<float> weights(static_cast<size_t>(map_.width) * map_.height);
-  for (int y = 0; y < map_.height; ++y) {
-    const float sin_theta = std::sin(kPi * (y + 0.5f) / map_.height);
-    for (int x = 0; x < map_.width; ++x) {
+EnvironmentMap::EnvironmentMap(ImageF map, float intensity)
+    : map_(std::move(map)), distribution_(Weights(map_, intensity, &black_), map_.width, map_.height) {}
+
+std::vector<float> EnvironmentMap::Weights(ImageF& map, float intensity, bool* black) {
+  std::vector<float> weights(static_cast<size_t>(map.width) * map.height);
+  *black = true;
+  for (int y = 0; y < map.height; ++y) {
+    const float sin_theta = std::sin(kPi * (y + 0.5f) / map.height);
+    for (int x = 0; x < map.width; ++x) {
       Eigen::Vector3f c;
-      for (int k = 0; k < 3; ++k) c[k] = map_.at(x, y, k) = std::max(0.0f, map_.at(x, y, k) * intensity);
-      weights[static_cast<size_t>(y) * map_.width + x] = Luminance(c) * sin_theta;
-      black_ = black_ && !(c.maxCoeff() > 0);
+      for (int k = 0; k < 3; ++k) c[k] = map.at(x, y, k) = std::max(0.0f, map.at(x, y, k) * intensity);
+      weights[static_cast<size_t>(y) * map.width + x] = Luminance(c) * sin_theta;
+      *black = *black && !(c.maxCoeff() > 0);
     }
   }
-  distribution_ = std::make_shared<Distribution2D>(weights, map_.width, map_.height);
+  return weights;
 }
+
+Environment::Environment(ImageF map, float intensity, float rotation_rad)
+    : Environment(std::make_shared<const EnvironmentMap>(std::move(map), intensity), 1.0f, rotation_rad) {}
+
+Environment::Environment(std::shared_ptr<const EnvironmentMap> map, float scale, float rotation_rad)
+    : map_(std::move(map)), scale_(scale), rotation_(rotation_rad), black_(map_->black() || !(scale > 0)) {}
 
 Eigen::Vector2f Environment::ToUv(const Eigen::Vector3f& dir) const {
   float u = (std::atan2(dir.y(), dir.x()) - rotation_) / (2 * kPi);
@@ -32,24 +41,25 @@ Eigen::Vector2f Environment::ToUv(const Eigen::Vector3f& dir) const {
 }
 
 Eigen::Vector3f Environment::Texel(const Eigen::Vector2f& uv) const {
-  const int x = std::clamp(static_cast<int>(uv.x() * map_.width), 0, map_.width - 1);
-  const int y = std::clamp(static_cast<int>(uv.y() * map_.height), 0, map_.height - 1);
-  return {map_.at(x, y, 0), map_.at(x, y, 1), map_.at(x, y, 2)};
+  const ImageF& m = map_->texels();
+  const int x = std::clamp(static_cast<int>(uv.x() * m.width), 0, m.width - 1);
+  const int y = std::clamp(static_cast<int>(uv.y() * m.height), 0, m.height - 1);
+  return Eigen::Vector3f(m.at(x, y, 0), m.at(x, y, 1), m.at(x, y, 2)) * scale_;
 }
 
 Eigen::Vector3f Environment::Le(const Eigen::Vector3f& dir) const {
-  return map_.empty() ? uniform_ : Texel(ToUv(dir));
+  return map_ ? Texel(ToUv(dir)) : uniform_;
 }
 
 Eigen::Vector3f Environment::Sample(float u1, float u2, Eigen::Vector3f* dir, float* pdf) const {
-  if (map_.empty()) {  // uniform sphere
+  if (!map_) {  // uniform sphere
     const float z = 1 - 2 * u1, r = std::sqrt(std::max(0.0f, 1 - z * z)), phi = 2 * kPi * u2;
     *dir = Eigen::Vector3f(r * std::cos(phi), r * std::sin(phi), z);
     *pdf = 1 / (4 * kPi);
     return uniform_;
   }
   float pdf_uv = 0;
-  const Eigen::Vector2f uv = distribution_->Sample(u1, u2, &pdf_uv);
+  const Eigen::Vector2f uv = map_->distribution().Sample(u1, u2, &pdf_uv);
   const float theta = uv.y() * kPi, phi = uv.x() * 2 * kPi + rotation_;
   const float sin_theta = std::sin(theta);
   *dir = Eigen::Vector3f(sin_theta * std::cos(phi), sin_theta * std::sin(phi), std::cos(theta));
@@ -58,10 +68,10 @@ Eigen::Vector3f Environment::Sample(float u1, float u2, Eigen::Vector3f* dir, fl
 }
 
 float Environment::Pdf(const Eigen::Vector3f& dir) const {
-  if (map_.empty()) return 1 / (4 * kPi);
+  if (!map_) return 1 / (4 * kPi);
   const Eigen::Vector2f uv = ToUv(dir);
   const float sin_theta = std::sin(uv.y() * kPi);
-  return sin_theta > 0 ? distribution_->Pdf(uv) / (2 * kPi * kPi * sin_theta) : 0;
+  return sin_theta > 0 ? map_->distribution().Pdf(uv) / (2 * kPi * kPi * sin_theta) : 0;
 }
 
 LightSet::LightSet(std::vector<PathLight> lights, const Environment* environment)

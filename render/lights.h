@@ -2,7 +2,9 @@
 // smoothstep cone edge), one-sided emissive quads (area lights, sampled uniformly by area) and
 // a distant environment (a constant or an equirect map importance-sampled by luminance x sin
 // theta, pbrt-v4's ImageInfiniteLight). World z is up; the map's row 0 is +z, column u = 0
-// looks along +x and u grows towards +y (before `rotation` about z).
+// looks along +x and u grows towards +y (before `rotation` about z). A map and its sampling
+// table (EnvironmentMap) are built once and shared by the Environments of every scene that
+// shows it, each with its own rotation and intensity scale (per-scene randomisation).
 #pragma once
 
 #include <Eigen/Core>
@@ -24,12 +26,29 @@ struct PathLight {
   Eigen::Vector2f size{0.3f, 0.3f};   // quad: metres along its frame's t and b axes
 };
 
+// An equirect RGB float map (3 channels, linear) times `intensity` (negatives clamp to 0) and
+// its importance-sampling table (luminance x sin theta): about 20 bytes per texel.
+class EnvironmentMap {
+ public:
+  EnvironmentMap(ImageF map, float intensity);
+  const ImageF& texels() const { return map_; }
+  const Distribution2D& distribution() const { return distribution_; }
+  bool black() const { return black_; }
+
+ private:
+  static std::vector<float> Weights(ImageF& map, float intensity, bool* black);
+  ImageF map_;
+  bool black_ = true;
+  Distribution2D distribution_;
+};
+
 class Environment {
  public:
   explicit Environment(const Eigen::Vector3f& radiance);  // uniform
-  // An equirect RGB float map (3 channels, linear), scaled by `intensity`, turned by
-  // `rotation_rad` about +z.
+  // `map` scaled by `intensity`, turned by `rotation_rad` about +z.
   Environment(ImageF map, float intensity, float rotation_rad);
+  // A shared map, its radiance x `scale` (scale 1 returns the map's texels bit for bit).
+  Environment(std::shared_ptr<const EnvironmentMap> map, float scale, float rotation_rad);
   Eigen::Vector3f Le(const Eigen::Vector3f& dir) const;  // dir unit, world
   // A direction towards the environment; returns its radiance, *pdf its solid-angle density.
   Eigen::Vector3f Sample(float u1, float u2, Eigen::Vector3f* dir, float* pdf) const;
@@ -40,9 +59,8 @@ class Environment {
   Eigen::Vector2f ToUv(const Eigen::Vector3f& dir) const;
   Eigen::Vector3f Texel(const Eigen::Vector2f& uv) const;
   Eigen::Vector3f uniform_ = Eigen::Vector3f::Zero();
-  ImageF map_;
-  float rotation_ = 0;
-  std::shared_ptr<const Distribution2D> distribution_;
+  std::shared_ptr<const EnvironmentMap> map_;  // null: uniform
+  float scale_ = 1, rotation_ = 0;
   bool black_ = true;
 };
 

@@ -49,7 +49,7 @@ int BenchPath(const std::string& spec_path, int threads, int repeats, const std:
               "%zu light(s)%s, median of %d\n",
               spec_path.c_str(), scene.triangle_count(), plan.instances.size(), cam.width, cam.height, threads,
               spec.render.max_bounces, spec.lights.size(),
-              spec.render.environment.map.empty() ? "" : " + environment map", repeats);
+              spec.render.environment.maps.empty() ? "" : " + environment map", repeats);
 
   RenderOptions gt;
   gt.rgb = false;

@@ -163,7 +163,9 @@ FrameBuffers DatasetGenerator::RenderImages(const ScenePlan& plan, const RayScen
 
 PathTraceResult DatasetGenerator::PathTraceRgb(const ScenePlan& plan, const RayScene& scene, int im_id,
                                                int threads, const Image8* background_image) const {
-  PathTraceOptions o = MakePathOptions(spec_, *path_, plan.scene_id, im_id, threads);
+  const EnvironmentSpec& env = spec_.render.environment;
+  const Environment environment = SceneEnvironment(env, path_->environment, DrawEnvironment(env, spec_.seed, plan.scene_id));
+  PathTraceOptions o = MakePathOptions(spec_, *path_, environment, plan.scene_id, im_id, threads);
   std::vector<const TriangleMesh*> meshes;
   for (int i = 0; i < library_.size(); ++i) meshes.push_back(&library_.mesh(i));
   o.materials = ResolveMaterials(plan.instances, meshes, MaterialSpecsByMesh(spec_), spec_.seed, plan.scene_id);
@@ -235,6 +237,10 @@ GenerationSummary DatasetGenerator::Run(const GeneratorOptions& o, ProgressRepor
   FrameWriter writer(o.threads, /*queued=*/1);
   for (const ScenePlan& plan : plans) {
     const SceneRays rays(library_, plan);
+    if (path_ && EnvironmentRandomised(spec_.render.environment))  // the scene's draw, in the render log
+      reporter.Note("scene " + std::to_string(plan.scene_id) + ": " +
+                    DescribeEnvironmentDraw(spec_.render.environment,
+                                            DrawEnvironment(spec_.render.environment, spec_.seed, plan.scene_id)));
     summary.triangles = std::max(summary.triangles, rays.all.triangle_count());
     auto bop = std::make_shared<BopScene>();
     bop->scene_id = plan.scene_id;

@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "formats/image_io.h"
 #include "libdata/random.h"
 
 namespace gtforge {
@@ -27,15 +26,8 @@ PathRenderSetup MakePathRenderSetup(const SceneSpec& spec) {
     p.size = l.size.cast<float>();
     s.lights.push_back(p);
   }
-  const EnvironmentSpec& e = spec.render.environment;
-  if (!e.map.empty()) {
-    s.environment = std::make_shared<Environment>(ReadRadianceMap(e.map), static_cast<float>(e.intensity),
-                                                  static_cast<float>(e.rotation_deg * kDegToRad));
-    s.environment_visible = true;
-  } else {
-    const Eigen::Vector3f c = e.color ? *e.color : Eigen::Vector3f::Constant(static_cast<float>(spec.ambient));
-    s.environment = std::make_shared<Environment>(c * static_cast<float>(e.intensity));
-  }
+  s.environment = LoadEnvironmentMaps(spec.render.environment, spec.ambient, spec.source);
+  s.environment_visible = !spec.render.environment.maps.empty();
   return s;
 }
 
@@ -74,8 +66,8 @@ std::vector<InstanceMaterial> ResolveMaterials(const std::vector<MeshInstance>& 
   return out;
 }
 
-PathTraceOptions MakePathOptions(const SceneSpec& spec, const PathRenderSetup& setup, int scene_id,
-                                 int im_id, int threads) {
+PathTraceOptions MakePathOptions(const SceneSpec& spec, const PathRenderSetup& setup, const Environment& environment,
+                                 int scene_id, int im_id, int threads) {
   PathTraceOptions o;
   o.threads = threads;
   o.spp = spec.render.spp;
@@ -86,7 +78,7 @@ PathTraceOptions MakePathOptions(const SceneSpec& spec, const PathRenderSetup& s
   o.exposure = static_cast<float>(spec.render.exposure);
   o.clamp = static_cast<float>(spec.render.clamp);
   o.lights = setup.lights;
-  o.environment = setup.environment.get();
+  o.environment = &environment;
   o.environment_visible = setup.environment_visible;
   o.background = spec.background.color;
   o.aovs = spec.render.denoise;

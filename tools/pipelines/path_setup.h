@@ -9,13 +9,15 @@
 
 #include "libdata/scene_spec.h"
 #include "render/path_tracer.h"
+#include "tools/pipelines/path_environment.h"
 
 namespace gtforge {
 
-// What stays fixed over a whole run: the lights and the (loaded, importance-sampled) environment.
+// What stays fixed over a whole run: the lights and the (loaded, importance-sampled) environment
+// maps; each scene draws its environment from them (tools/pipelines/path_environment.h).
 struct PathRenderSetup {
   std::vector<PathLight> lights;
-  std::shared_ptr<const Environment> environment;
+  EnvironmentMaps environment;
   bool environment_visible = false;  // a map is seen where camera rays miss (unless background images)
 };
 PathRenderSetup MakePathRenderSetup(const SceneSpec& spec);
@@ -30,8 +32,9 @@ std::vector<InstanceMaterial> ResolveMaterials(const std::vector<MeshInstance>& 
                                                const std::vector<const MaterialSpec*>& mesh_materials,
                                                uint64_t seed, int scene_id);
 
-// The frame's path-tracing options (threads, spp, bounces, exposure, lights, environment).
-PathTraceOptions MakePathOptions(const SceneSpec& spec, const PathRenderSetup& setup, int scene_id,
-                                 int im_id, int threads);
+// The frame's path-tracing options (threads, spp, bounces, exposure, lights, the scene's
+// `environment`, which must outlive them).
+PathTraceOptions MakePathOptions(const SceneSpec& spec, const PathRenderSetup& setup, const Environment& environment,
+                                 int scene_id, int im_id, int threads);
 
 }  // namespace gtforge
