@@ -226,33 +226,53 @@ class GltfReader {
       for (size_t i = 0; i < n; ++i)
         part.colors.push_back(Eigen::Vector3f(col[nc * i], col[nc * i + 1], col[nc * i + 2]).cwiseProduct(factor).cwiseMax(0.0f).cwiseMin(1.0f));
     }
-    // One uv set per mesh: the base colour texture's, else the metallic-roughness or normal
-    // texture's; a map on another TEXCOORD set is dropped with a warning.
-    const int tex_coord = base_tex ? base_tex->texCoord : mr_tex ? mr_tex->texCoord : normal_tex ? normal_tex->texCoord : -1;
-    const auto uv_it = prim.attributes.find("TEXCOORD_" + std::to_string(tex_coord));
-    if (tex_coord < 0 || uv_it == prim.attributes.end()) {
-      parts_.push_back(std::move(part));
-      return;
+    // Two uv sets per mesh: `uvs` is the base colour texture's TEXCOORD_n (else the
+    // metallic-roughness or normal texture's), `uvs2` another set a map names; a map on a
+    // third set, or whose TEXCOORD attribute is missing, is dropped with a warning.
+    int first = base_tex ? base_tex->texCoord : mr_tex ? mr_tex->texCoord : normal_tex ? normal_tex->texCoord : -1;
+    bool has_first = first >= 0 && ReadUvs(prim, first, n, &part.uvs);
+    int second = -1;  // the first other set a map names that the primitive has
+    for (const int set : {mr_tex ? mr_tex->texCoord : -1, normal_tex ? normal_tex->texCoord : -1})
+      if (second < 0 && set >= 0 && set != first && prim.attributes.count("TEXCOORD_" + std::to_string(set))) second = set;
+    bool has_second = second >= 0 && ReadUvs(prim, second, n, &part.uvs2);
+    if (!has_first && has_second) {  // the only set there is becomes the first
+      std::swap(first, second);
+      part.uvs.swap(part.uvs2);
+      std::swap(has_first, has_second);
     }
-    const auto same_set = [&](int set, const char* what) {
-      if (set == tex_coord) return true;
-      warnings_.push_back(who_ + ": " + what + " uses TEXCOORD_" + std::to_string(set) + ", not TEXCOORD_" +
-                          std::to_string(tex_coord) + "; ignored");
-      return false;
+    // The mesh's uv set (1: uvs, 2: uvs2) a map on TEXCOORD_`set` samples; 0 (with a warning): none.
+    const auto uv_set = [&](int set, const char* what) {
+      if (set == first && has_first) return 1;
+      if (set == second && has_second) return 2;
+      warnings_.push_back(who_ + ": " + what + " uses TEXCOORD_" + std::to_string(set) +
+                          (set == first || set == second ? ", which the primitive lacks" : ", a third uv set") + "; ignored");
+      return 0;
     };
-    if (base_tex) part.texture = Texture(base_tex->index, factor, &part.texture_key);
-    if (mr_tex && same_set(mr_tex->texCoord, "metallicRoughnessTexture"))
+    if (base_tex && uv_set(base_tex->texCoord, "baseColorTexture")) part.texture = Texture(base_tex->index, factor, &part.texture_key);
+    if (const int set = mr_tex ? uv_set(mr_tex->texCoord, "metallicRoughnessTexture") : 0) {
       part.metallic_roughness_texture = Texture(mr_tex->index, Eigen::Vector3f::Ones(), &part.metallic_roughness_key);
-    if (normal_tex && same_set(normal_tex->texCoord, "normalTexture")) {
+      if (set == 2 && part.metallic_roughness_texture) part.uvs2_maps |= TriangleMesh::kMetallicRoughnessMap;
+    }
+    if (const int set = normal_tex ? uv_set(normal_tex->texCoord, "normalTexture") : 0) {
       part.normal_texture = Texture(normal_tex->index, Eigen::Vector3f::Ones(), &part.normal_key);
       part.normal_scale = static_cast<float>(normal_tex->scale);
+      if (set == 2 && part.normal_texture) part.uvs2_maps |= TriangleMesh::kNormalMap;
     }
-    if (part.texture || part.metallic_roughness_texture || part.normal_texture) {
-      const std::vector<float> uv = ReadFloats(uv_it->second, true, &nc);
-      if (nc != 2 || uv.size() / 2 != n) Fail("TEXCOORD accessor is not VEC2 per vertex");
-      for (size_t i = 0; i < n; ++i) part.uvs.emplace_back(uv[2 * i], uv[2 * i + 1]);  // v = 0 at the top, as glTF
-    }
+    if (!part.texture && !part.metallic_roughness_texture && !part.normal_texture) part.uvs.clear();
+    if (part.uvs2_maps == 0) part.uvs2.clear();
     parts_.push_back(std::move(part));
+  }
+
+  // TEXCOORD_`set` of the primitive (VEC2 per vertex, v = 0 at the top as glTF) into *uvs; false
+  // when the primitive has no such attribute.
+  bool ReadUvs(const tinygltf::Primitive& prim, int set, size_t n, std::vector<Eigen::Vector2f>* uvs) {
+    const auto it = prim.attributes.find("TEXCOORD_" + std::to_string(set));
+    if (it == prim.attributes.end()) return false;
+    int nc = 0;
+    const std::vector<float> uv = ReadFloats(it->second, true, &nc);
+    if (nc != 2 || uv.size() / 2 != n) Fail("TEXCOORD_" + std::to_string(set) + " accessor is not VEC2 per vertex");
+    for (size_t i = 0; i < n; ++i) uvs->emplace_back(uv[2 * i], uv[2 * i + 1]);
+    return true;
   }
 
   // The decoded image of texture `texture`, with the base colour factor multiplied in; cached per (image, factor).

@@ -50,11 +50,12 @@ struct PartMap {
   std::shared_ptr<const Image8> MeshPart::*texture;
   std::string MeshPart::*key;
   const char* what;
+  uint8_t bit;  // TriangleMesh's map bit (0: the base colour texture, always on `uvs`)
 };
-constexpr PartMap kBaseMap{&MeshPart::texture, &MeshPart::texture_key, "texture"};
+constexpr PartMap kBaseMap{&MeshPart::texture, &MeshPart::texture_key, "texture", 0};
 constexpr PartMap kMetallicRoughnessMap{&MeshPart::metallic_roughness_texture, &MeshPart::metallic_roughness_key,
-                                        "metallic-roughness texture"};
-constexpr PartMap kNormalMap{&MeshPart::normal_texture, &MeshPart::normal_key, "normal texture"};
+                                        "metallic-roughness texture", TriangleMesh::kMetallicRoughnessMap};
+constexpr PartMap kNormalMap{&MeshPart::normal_texture, &MeshPart::normal_key, "normal texture", TriangleMesh::kNormalMap};
 
 // The first part with a map of this kind (a texture and uvs to sample it); null if none.
 const MeshPart* FirstWithMap(const std::vector<MeshPart>& parts, const PartMap& map) {
@@ -63,14 +64,19 @@ const MeshPart* FirstWithMap(const std::vector<MeshPart>& parts, const PartMap& 
   return nullptr;
 }
 
-// Whether `part` samples the kept map of this kind (the same texture); a warning when it has
-// another one, which is not kept.
+// Whether `part` samples the kept map of this kind (the same texture, on the same of its two uv
+// sets); a warning when it has another one, which is not kept.
 bool UsesKeptMap(const MeshPart& part, size_t index, const MeshPart* kept, const PartMap& map,
                  std::vector<std::string>& warnings) {
   if (!kept || !(part.*map.texture) || part.uvs.empty()) return false;
-  if (part.*map.key == kept->*map.key) return true;
-  warnings.push_back("part " + std::to_string(index) + " uses " + map.what + " '" + part.*map.key + "'; only '" +
-                     kept->*map.key + "' is kept");
+  if (part.*map.key != kept->*map.key) {
+    warnings.push_back("part " + std::to_string(index) + " uses " + map.what + " '" + part.*map.key + "'; only '" +
+                       kept->*map.key + "' is kept");
+    return false;
+  }
+  if ((part.uvs2_maps & map.bit) == (kept->uvs2_maps & map.bit)) return true;
+  warnings.push_back("part " + std::to_string(index) + " samples " + map.what + " '" + part.*map.key +
+                     "' with another uv set than the part it is kept from; left out there");
   return false;
 }
 
@@ -100,6 +106,8 @@ TriangleMesh MergeParts(const std::vector<MeshPart>& parts, std::vector<std::str
     mesh.normal_texture = *normal->normal_texture;
     mesh.normal_scale = normal->normal_scale;
   }
+  mesh.uvs2_maps = static_cast<uint8_t>((mr ? mr->uvs2_maps & TriangleMesh::kMetallicRoughnessMap : 0) |
+                                        (normal ? normal->uvs2_maps & TriangleMesh::kNormalMap : 0));
   if (with_material) {
     mesh.base_color = with_material->diffuse;
     mesh.roughness = with_material->roughness;
@@ -130,6 +138,11 @@ TriangleMesh MergeParts(const std::vector<MeshPart>& parts, std::vector<std::str
         if (textured_mesh) warnings.push_back("part " + std::to_string(i) + " has no texture coordinates; uv (0, 0) used");
         mesh.uvs.resize(mesh.vertices.size(), Eigen::Vector2f::Zero());
       }
+    }
+    if (mesh.uvs2_maps != 0) {  // parts without a second set sample no map on it (UsesKeptMap)
+      const std::vector<Eigen::Vector2f>& second = p.uvs2.empty() ? p.uvs : p.uvs2;
+      mesh.uvs2.insert(mesh.uvs2.end(), second.begin(), second.end());
+      mesh.uvs2.resize(mesh.vertices.size(), Eigen::Vector2f::Zero());
     }
   }
   const uint8_t all = (mr ? TriangleMesh::kMetallicRoughnessMap : 0) | (normal ? TriangleMesh::kNormalMap : 0);

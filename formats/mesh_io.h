@@ -15,8 +15,10 @@
 //   material's base or diffuse colour; assimp's generated "DefaultMaterial" is ignored).
 // - glTF metallicRoughnessTexture / normalTexture (linear, factors not multiplied in): the mesh
 //   keeps the first part's map of each kind; face_maps marks the faces of parts that use it
-//   (another map: a warning, those faces unmapped). One uv set: the base colour texture's
-//   TEXCOORD_n, else the first map's; a map on another set is dropped with a warning.
+//   (another map: a warning, those faces unmapped). Two uv sets: `uvs` is the base colour
+//   texture's TEXCOORD_n (else the first map's), `uvs2` the other set the metallic-roughness or
+//   normal map names (uvs2_maps marks which); a map on a third set is dropped with a warning,
+//   and so is a map that another part samples with its other set (those faces unmapped).
 //   assimp: NORMALS textures (OBJ norm) as normal maps, HEIGHT (OBJ map_Bump / bump) turned
 //   into normal maps by central differences (assimp_reader.cc, NormalsFromHeight).
 // - uvs are kept only when the mesh is textured or has one of those maps; they are passed through unwrapped (glTF allows

@@ -25,6 +25,10 @@ struct MeshPart {
   std::shared_ptr<const Image8> metallic_roughness_texture, normal_texture;
   std::string metallic_roughness_key, normal_key;
   float normal_scale = 1.0f;
+  // A second uv set and the map bits (TriangleMesh::kMetallicRoughnessMap, kNormalMap) that
+  // sample it, as TriangleMesh::uvs2 / uvs2_maps.
+  std::vector<Eigen::Vector2f> uvs2;
+  uint8_t uvs2_maps = 0;
 };
 
 // Decodes PNG/JPEG/... bytes to RGB 8-bit; empty image when OpenCV cannot decode them.

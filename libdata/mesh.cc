@@ -26,6 +26,10 @@ void TriangleMesh::Check() const {
     throw std::invalid_argument(who + ": vertex colour count differs from vertex count");
   if (!uvs.empty() && uvs.size() != vertices.size())
     throw std::invalid_argument(who + ": uv count differs from vertex count");
+  if (!uvs2.empty() && uvs2.size() != vertices.size())
+    throw std::invalid_argument(who + ": second uv set count differs from vertex count");
+  if (uvs2_maps != 0 && uvs2.empty())
+    throw std::invalid_argument(who + ": a map samples the second uv set, which is empty");
   if (!texture.empty() && texture.channels != 3)
     throw std::invalid_argument(who + ": texture must be RGB");
   for (const Image8* map : {&metallic_roughness_texture, &normal_texture}) {
@@ -40,7 +44,7 @@ void TriangleMesh::Check() const {
 
 bool TriangleMesh::UsesMap(size_t face, uint8_t map) const {
   const Image8& tex = map == kNormalMap ? normal_texture : metallic_roughness_texture;
-  return !tex.empty() && !uvs.empty() && (face_maps.empty() || (face_maps[face] & map) != 0);
+  return !tex.empty() && !UvsOf(map).empty() && (face_maps.empty() || (face_maps[face] & map) != 0);
 }
 
 Eigen::Vector3f TriangleMesh::Min() const {

@@ -23,7 +23,7 @@ struct TriangleMesh {
   float roughness = 0.5f;  // perceptual roughness in [0, 1] (GGX alpha = roughness^2)
   float metallic = 0.0f;   // 0 dielectric .. 1 metal
   float specular = 0.5f;   // dielectric reflectance at normal incidence = 0.08 * specular
-  // glTF 2.0 PBR maps (linear 8-bit RGB, sampled by `uvs`, empty if none), used by the path tracer:
+  // glTF 2.0 PBR maps (linear 8-bit RGB, sampled by `uvs` or `uvs2`, empty if none), used by the path tracer:
   // metallic_roughness_texture: G x roughness and B x metallic (the factors above);
   // normal_texture: tangent-space normals (RGB = (n + 1) / 2, +Y towards the image top), x and y
   // scaled by normal_scale. face_maps (empty: every face) says which faces use them (bits
@@ -33,6 +33,12 @@ struct TriangleMesh {
   Image8 normal_texture;
   float normal_scale = 1.0f;
   std::vector<uint8_t> face_maps;
+  // A second uv set (glTF: a map on another TEXCOORD_n than the first map's), empty or one per
+  // vertex; uvs2_maps has the bits of the maps that sample it instead of `uvs`.
+  std::vector<Eigen::Vector2f> uvs2;
+  uint8_t uvs2_maps = 0;
+  // The uv set that map bit `map` samples (`uvs` or `uvs2`).
+  const std::vector<Eigen::Vector2f>& UvsOf(uint8_t map) const { return (uvs2_maps & map) ? uvs2 : uvs; }
 
   // Throws std::invalid_argument with `name` and the reason: no faces, non-finite vertices,
   // face indices out of range, colour/uv arrays of the wrong size.

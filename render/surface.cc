@@ -28,8 +28,8 @@ Eigen::Vector3f SampleAtUv(const Image8& img, Eigen::Vector2f uv) {
   return SampleBilinear(img, uv.x() * img.width - 0.5f, uv.y() * img.height - 0.5f);
 }
 
-Eigen::Vector2f InterpolateUv(const TriangleMesh& mesh, const Eigen::Vector3i& f, const RayHit& hit) {
-  return (1 - hit.u - hit.v) * mesh.uvs[f[0]] + hit.u * mesh.uvs[f[1]] + hit.v * mesh.uvs[f[2]];
+Eigen::Vector2f InterpolateUv(const std::vector<Eigen::Vector2f>& uvs, const Eigen::Vector3i& f, const RayHit& hit) {
+  return (1 - hit.u - hit.v) * uvs[f[0]] + hit.u * uvs[f[1]] + hit.v * uvs[f[2]];
 }
 
 }  // namespace
@@ -53,7 +53,7 @@ SurfacePoint Interpolate(const RayScene::Impl& s, const RayHit& hit, const Eigen
   p.geometric_normal = ng;
   p.shading_normal = ns;
   if (!mesh.uvs.empty() && !mesh.texture.empty()) {
-    p.albedo = SampleAtUv(mesh.texture, InterpolateUv(mesh, f, hit));
+    p.albedo = SampleAtUv(mesh.texture, InterpolateUv(mesh.uvs, f, hit));
   } else if (!mesh.vertex_colors.empty()) {
     p.albedo = w0 * mesh.vertex_colors[f[0]] + w1 * mesh.vertex_colors[f[1]] +
                w2 * mesh.vertex_colors[f[2]];
@@ -69,15 +69,17 @@ void ApplyPbrMaps(const RayScene::Impl& s, const RayHit& hit, SurfacePoint* p) {
   const bool normal = mesh.UsesMap(hit.primitive, TriangleMesh::kNormalMap);
   if (!mr && !normal) return;
   const Eigen::Vector3i f = mesh.faces[hit.primitive];
-  const Eigen::Vector2f uv = InterpolateUv(mesh, f, hit);
   if (mr) {
+    const Eigen::Vector2f uv = InterpolateUv(mesh.UvsOf(TriangleMesh::kMetallicRoughnessMap), f, hit);
     const Eigen::Vector3f texel = SampleAtUv(mesh.metallic_roughness_texture, uv);
     p->roughness_scale = texel[1];
     p->metallic_scale = texel[2];
   }
   if (!normal) return;
   const Eigen::Vector3f e1 = mesh.vertices[f[1]] - mesh.vertices[f[0]], e2 = mesh.vertices[f[2]] - mesh.vertices[f[0]];
-  const Eigen::Vector2f d1 = mesh.uvs[f[1]] - mesh.uvs[f[0]], d2 = mesh.uvs[f[2]] - mesh.uvs[f[0]];
+  const std::vector<Eigen::Vector2f>& uvs = mesh.UvsOf(TriangleMesh::kNormalMap);  // the frame of the normal map's set
+  const Eigen::Vector2f uv = InterpolateUv(uvs, f, hit);
+  const Eigen::Vector2f d1 = uvs[f[1]] - uvs[f[0]], d2 = uvs[f[2]] - uvs[f[0]];
   const float det = d1.x() * d2.y() - d2.x() * d1.y();
   if (!(std::abs(det) > 1e-12f)) return;
   const Eigen::Matrix3f& r = s.normal_to_world[hit.instance];

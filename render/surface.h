@@ -28,6 +28,7 @@ SurfacePoint Interpolate(const RayScene::Impl& s, const RayHit& hit, const Eigen
 // computes its own vertex normals): T = dp/du made orthogonal to the interpolated normal N,
 // B = N x T with the sign that points it to the image's top (-dp/dv), so mirrored uvs keep
 // glTF's "+Y up" convention; n = normalize(scale x T + scale y B + z N), with (x, y, z) = 2 rgb - 1.
+// Each map is sampled with its own uv set (TriangleMesh::UvsOf), the frame from the normal map's.
 // Seen from the back the mapped normal is mirrored with the surface; one tilted below the
 // geometric surface is left unmapped. Triangles with degenerate uvs stay unmapped.
 void ApplyPbrMaps(const RayScene::Impl& s, const RayHit& hit, SurfacePoint* p);

@@ -265,16 +265,6 @@ TEST(PbrMaps, DebianClearCoatSampleLoadsItsNormalAndRoughnessMaps) {
   EXPECT_NE(a.rgb.data, b.rgb.data);
 }
 
-TEST(PbrMaps, MapOnAnotherTexcoordSetIsDroppedWithAWarning) {
-  std::vector<std::string> warnings;
-  const TriangleMesh mesh = LoadMesh(kGltf / "BoxTexcoords-glTF" / "boxTexcoords.gltf", 1.0, &warnings);
-  EXPECT_FALSE(mesh.texture.empty());
-  EXPECT_TRUE(mesh.metallic_roughness_texture.empty());
-  bool warned = false;
-  for (const std::string& w : warnings) warned |= w.find("metallicRoughnessTexture uses TEXCOORD_1") != std::string::npos;
-  EXPECT_TRUE(warned);
-}
-
 // A quad OBJ whose MTL names `map_line` (a texture statement for tex.png).
 TriangleMesh LoadQuadObj(const testing::TempDir& dir, const std::string& map_line, const Image8& tex) {
   WritePng(dir / "tex.png", tex);

@@ -1,6 +1,8 @@
 // gtforge bench path: the path tracer (render mode "path") on scene 0 of a spec: Mpaths/s and
 // Mrays/s against raw Embree incoherent rays (rtcIntersect1 of diffuse bounce rays from the same
 // frame's visible surface, no shading) in the same run, and seconds per frame at several spp.
+// --maps-cost: the same frame with every mesh's texture maps (base colour, normal,
+// metallic-roughness) against the same meshes without them, timed alternately, as a ratio.
 #include <cstdio>
 #include <sstream>
 #include <vector>
@@ -37,7 +39,41 @@ void BounceRays(const FrameBuffers& fb, const PinholeCamera& cam, const Rigid3& 
   }
 }
 
-int BenchPath(const std::string& spec_path, int threads, int repeats, const std::vector<int>& spps) {
+// The library without texture maps (base colour, normal, metallic-roughness): factors and vertex
+// colours only.
+MeshLibrary WithoutMaps(const MeshLibrary& library, int* mapped) {
+  std::vector<TriangleMesh> meshes;
+  *mapped = 0;
+  for (int i = 0; i < library.size(); ++i) {
+    TriangleMesh m = library.mesh(i);
+    *mapped += !m.texture.empty() || !m.normal_texture.empty() || !m.metallic_roughness_texture.empty();
+    m.texture = m.normal_texture = m.metallic_roughness_texture = Image8();
+    m.uvs2.clear();
+    m.uvs2_maps = 0;
+    meshes.push_back(std::move(m));
+  }
+  return MeshLibrary(std::move(meshes));
+}
+
+int BenchMapsCost(const DatasetGenerator& g, const ScenePlan& plan, const RayScene& scene, int threads, int repeats) {
+  int mapped = 0;
+  const MeshLibrary plain_library = WithoutMaps(g.library(), &mapped);
+  if (mapped == 0) {
+    std::fprintf(stderr, "gtforge bench path --maps-cost: no mesh of the spec has a texture, normal or metallic-roughness map\n");
+    return 1;
+  }
+  const RayScene plain(plain_library, plan.instances);
+  PathTraceResult with, without;
+  const auto [s_maps, s_plain] = MedianSecondsInterleaved(
+      repeats, [&] { with = g.PathTraceRgb(plan, scene, 0, threads); }, [&] { without = g.PathTraceRgb(plan, plain, 0, threads); });
+  std::printf("maps cost (%d of %zu meshes with maps, %d spp, median of %d, alternating): maps on %.3f s/frame "
+              "(%.2f Mrays/s), maps off %.3f s/frame (%.2f Mrays/s): ratio on/off %.3f\n",
+              mapped, static_cast<size_t>(g.library().size()), g.spec().render.spp, repeats, s_maps, with.rays / s_maps / 1e6,
+              s_plain, without.rays / s_plain / 1e6, s_maps / s_plain);
+  return 0;
+}
+
+int BenchPath(const std::string& spec_path, int threads, int repeats, const std::vector<int>& spps, bool maps_cost) {
   SceneSpec spec = ParseSceneSpec(spec_path);
   spec.render.mode = RenderMode::kPath;  // a fast-mode spec is measured with the path defaults
   const DatasetGenerator generator(spec);
@@ -62,6 +98,10 @@ int BenchPath(const std::string& spec_path, int threads, int repeats, const std:
   const double raw_rate = origins.size() / raw_s;
   std::printf("raw Embree incoherent rays (rtcIntersect1, %zu diffuse bounce rays): %8.2f Mrays/s\n",
               origins.size(), raw_rate / 1e6);
+  if (maps_cost) {
+    spec.render.spp = spps.front();
+    return BenchMapsCost(DatasetGenerator(spec), plan, scene, threads, repeats);
+  }
   for (int spp : spps) {
     spec.render.spp = spp;
     PathTraceResult r;
@@ -84,13 +124,20 @@ void AddPathBench(CLI::App& bench, int& exit_code) {
     std::string spec = "samples/scene_path.json";
     int threads = DefaultThreadCount(), repeats = 1;
     std::vector<int> spp = {16, 64, 256};
+    bool maps_cost = false;
   };
   auto args = std::make_shared<Args>();
   path->add_option("--spec", args->spec, "scene spec whose scene 0, frame 0 is measured (any mode)")->check(CLI::ExistingFile);
   path->add_option("-j,--threads", args->threads, "threads")->check(CLI::PositiveNumber);
   path->add_option("--repeats", args->repeats, "timed frames per spp (the median is reported)")->check(CLI::PositiveNumber);
   path->add_option("--spp", args->spp, "samples per pixel to time, e.g. --spp 16 64 256")->check(CLI::PositiveNumber);
-  path->callback([args, &exit_code] { exit_code = BenchPath(args->spec, args->threads, args->repeats, args->spp); });
+  path->add_flag("--maps-cost", args->maps_cost,
+                 "instead: time the frame (at the first --spp) with the meshes' texture, normal and metallic-roughness maps "
+                 "against the same meshes without them, alternately, and print the ratio (e.g. --spec "
+                 "samples/scene_path_maps.json, Debian's assimp-testmodels ClearCoatTest.gltf)");
+  path->callback([args, &exit_code] {
+    exit_code = BenchPath(args->spec, args->threads, args->repeats, args->spp, args->maps_cost);
+  });
 }
 
 }  // namespace gtforge
