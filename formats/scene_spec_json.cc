@@ -294,7 +294,8 @@ LightSpec ParseLight(const Node& l) {
     else if (type == "quad") light.type = LightType::kQuad;
     else l["type"].Fail("unknown light type " + Quote(type) + " (valid types: point, spot, quad)");
   }
-  std::vector<std::string> keys = {"type", "position", "intensity", "color"};
+  std::vector<std::string> keys = {"type", "position", "intensity", "color", "intensity_range", "color_jitter",
+                                   "position_jitter"};
   if (light.type != LightType::kPoint) keys.push_back("direction");
   if (light.type == LightType::kSpot) keys.insert(keys.end(), {"cone_deg", "falloff_deg"});
   if (light.type == LightType::kQuad) keys.push_back("size");
@@ -305,6 +306,14 @@ LightSpec ParseLight(const Node& l) {
     light.intensity = l["intensity"].InRange(0, kMaxIntensity);
   }
   if (l.Has("color")) light.color = l["color"].Color();
+  if (l.Has("intensity_range")) light.intensity_range = Range(l["intensity_range"], 0, kMaxIntensity);
+  if (l.Has("intensity") && l.Has("intensity_range")) l.Fail("give intensity or intensity_range, not both");
+  if (l.Has("color_jitter")) light.color_jitter = l["color_jitter"].InRange(0, 1);
+  if (l.Has("position_jitter")) {
+    const Node j = l["position_jitter"];
+    j.Numbers(3);
+    for (int i = 0; i < 3; ++i) light.position_jitter[i] = j.At(i).InRange(0, kMaxCoordinate);
+  }
   if (l.Has("direction")) light.direction = Direction(l["direction"]);
   if (l.Has("cone_deg")) light.cone_deg = l["cone_deg"].Double(0, 90, true, false);
   if (l.Has("falloff_deg")) light.falloff_deg = l["falloff_deg"].Double(0, 90, false, false);
@@ -557,6 +566,8 @@ SceneSpec ParseSceneSpecJson(const json& spec, const fs::path& base_dir,
         ls.At(i)["type"].Fail("spot and quad lights need \"render\": {\"mode\": \"path\"}");
       if (!path_mode && ls.At(i).Has("color"))
         ls.At(i)["color"].Fail("light colours need \"render\": {\"mode\": \"path\"}");
+      for (const char* key : {"intensity_range", "color_jitter", "position_jitter"})
+        if (!path_mode && ls.At(i).Has(key)) ls.At(i)[key].Fail("light randomisation needs \"render\": {\"mode\": \"path\"}");
     }
   } else {
     s.lights.push_back(LightSpec{});  // no "lights" key: one default light

@@ -89,6 +89,11 @@ struct LightSpec {
   double cone_deg = 30;                 // spot: half angle of the cone
   double falloff_deg = 5;               // spot: smooth edge inside the cone
   Eigen::Vector2d size{0.3, 0.3};       // quad: metres
+  // Mode "path": per-scene draws (seeded by seed, scene and light index).
+  std::optional<Eigen::Vector2d> intensity_range;  // instead of intensity
+  double color_jitter = 0;                          // each channel x (1 + U(-j, j))
+  Eigen::Vector3d position_jitter{0, 0, 0};         // metres, position + U(-j, j) per axis
+  bool Randomised() const { return intensity_range || color_jitter > 0 || position_jitter.any(); }
 };
 
 struct BackgroundSpec {

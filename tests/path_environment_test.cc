@@ -3,7 +3,8 @@
 // before anything renders, camera rays that miss showing the drawn map's texel at the drawn
 // rotation times the drawn intensity (computed here from the map's convention), images
 // byte-identical for 1 and 2 threads and for a shard, and the fixed form rendering the bytes of
-// an Environment built directly from the file.
+// an Environment built directly from the file; per-scene light draws (intensity_range,
+// color_jitter, position_jitter) seeded and in range, fixed lights untouched.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -197,6 +198,43 @@ TEST_F(PathEnvironment, FixedFormRendersTheBytesOfTheEnvironmentBuiltFromTheFile
   const PathTraceResult d = PathTraceFrame(rays, spec.camera, plan.cam_from_world.at(0), o);
   EXPECT_EQ(r.radiance.data, d.radiance.data);
   EXPECT_EQ(r.rgb.data, d.rgb.data);
+}
+
+TEST_F(PathEnvironment, LightDrawsAreSeededPerSceneAndInRange) {
+  json j = PathSpec({{"color", {0.2, 0.2, 0.2}}});
+  j["lights"] = json::parse(R"([{"type": "spot", "position": [0.2, -0.1, 1.4], "intensity_range": [2, 6],
+      "color": [1, 0.8, 0.6], "color_jitter": 0.25, "position_jitter": [0.1, 0.2, 0]},
+      {"position": [0, 0, 2], "intensity": 1.5, "color": [0.5, 0.5, 1]}])");
+  const SceneSpec spec = Parse(j, dir_.path());
+  std::set<float> reds;
+  for (int scene = 0; scene < 30; ++scene) {
+    const std::vector<PathLight> l = ScenePathLights(spec, scene), again = ScenePathLights(spec, scene);
+    ASSERT_EQ(l.size(), 2u);
+    EXPECT_EQ(l[0].radiance, again[0].radiance);
+    EXPECT_EQ(l[0].position, again[0].position);
+    // radiance = colour x (1 + U(-0.25, 0.25)) x U(2, 6) per channel
+    const Eigen::Vector3f color(1, 0.8f, 0.6f);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_GE(l[0].radiance[k], color[k] * 0.75f * 2 - 1e-5f);
+      EXPECT_LE(l[0].radiance[k], color[k] * 1.25f * 6 + 1e-5f);
+    }
+    EXPECT_LE(std::abs(l[0].position.x() - 0.2f), 0.1f + 1e-6f);
+    EXPECT_LE(std::abs(l[0].position.y() + 0.1f), 0.2f + 1e-6f);
+    EXPECT_EQ(l[0].position.z(), 1.4f);
+    reds.insert(l[0].radiance[0]);
+    EXPECT_EQ(l[1].radiance, Eigen::Vector3f(0.5f, 0.5f, 1) * 1.5f);  // not randomised: as given
+    EXPECT_EQ(l[1].position, Eigen::Vector3f(0, 0, 2));
+    EXPECT_EQ(MakePathOptions(spec, MakePathRenderSetup(spec), Environment(Eigen::Vector3f::Ones()), scene, 0, 1).lights[0].radiance,
+              l[0].radiance);
+  }
+  EXPECT_EQ(reds.size(), 30u);
+  EXPECT_NE(DescribeLightDraws(spec, 0).find("light 0: radiance ("), std::string::npos);
+  EXPECT_EQ(DescribeLightDraws(spec, 0).find("light 1"), std::string::npos);
+  json fast = testing::SmallSpec();
+  fast["lights"][0].erase("intensity");
+  fast["lights"][0]["intensity_range"] = {1, 2};
+  EXPECT_NE(testing::ErrorOf([&] { Parse(fast, dir_.path()); }).find("lights[0].intensity_range: light randomisation needs"),
+            std::string::npos);
 }
 
 // Records the render log's notes.

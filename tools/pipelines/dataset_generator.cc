@@ -173,6 +173,14 @@ PathTraceResult DatasetGenerator::PathTraceRgb(const ScenePlan& plan, const RayS
   return PathTraceFrame(scene, spec_.camera, plan.cam_from_world.at(im_id), o);
 }
 
+void DatasetGenerator::LogSceneDraws(int scene_id, ProgressReporter& reporter) const {
+  const EnvironmentSpec& env = spec_.render.environment;
+  std::string line = EnvironmentRandomised(env) ? DescribeEnvironmentDraw(env, DrawEnvironment(env, spec_.seed, scene_id)) : "";
+  const std::string lights = DescribeLightDraws(spec_, scene_id);
+  if (!lights.empty()) line += (line.empty() ? "" : ", ") + lights;
+  if (!line.empty()) reporter.Note("scene " + std::to_string(scene_id) + ": " + line);
+}
+
 SceneRays::SceneRays(const MeshLibrary& library, const ScenePlan& plan) : all(library, plan.instances) {
   for (const int inst : plan.annotated) alone.push_back(all.Only(inst));
 }
@@ -237,10 +245,7 @@ GenerationSummary DatasetGenerator::Run(const GeneratorOptions& o, ProgressRepor
   FrameWriter writer(o.threads, /*queued=*/1);
   for (const ScenePlan& plan : plans) {
     const SceneRays rays(library_, plan);
-    if (path_ && EnvironmentRandomised(spec_.render.environment))  // the scene's draw, in the render log
-      reporter.Note("scene " + std::to_string(plan.scene_id) + ": " +
-                    DescribeEnvironmentDraw(spec_.render.environment,
-                                            DrawEnvironment(spec_.render.environment, spec_.seed, plan.scene_id)));
+    if (path_) LogSceneDraws(plan.scene_id, reporter);
     summary.triangles = std::max(summary.triangles, rays.all.triangle_count());
     auto bop = std::make_shared<BopScene>();
     bop->scene_id = plan.scene_id;

@@ -110,6 +110,8 @@ class DatasetGenerator {
 
  private:
   RenderOptions FrameRenderOptions(int scene_id, int im_id, int threads) const;
+  // Mode "path": the scene's environment and light draws as one line of the render log.
+  void LogSceneDraws(int scene_id, ProgressReporter& reporter) const;
   SceneSpec spec_;
   std::vector<TriangleMesh> models_;       // centred, parallel to spec_.models
   std::vector<TriangleMesh> distractors_;  // parallel to spec_.distractors

@@ -1,19 +1,21 @@
 #include "tools/pipelines/path_setup.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "libdata/random.h"
 
 namespace gtforge {
 
 namespace {
-constexpr uint64_t kMaterialStream = 0x3A7E41A1;
+constexpr uint64_t kMaterialStream = 0x3A7E41A1, kLightStream = 0x11647;
 constexpr double kDegToRad = M_PI / 180.0;
 }  // namespace
 
-PathRenderSetup MakePathRenderSetup(const SceneSpec& spec) {
-  PathRenderSetup s;
-  for (const LightSpec& l : spec.lights) {
+std::vector<PathLight> ScenePathLights(const SceneSpec& spec, int scene_id) {
+  std::vector<PathLight> out;
+  for (size_t i = 0; i < spec.lights.size(); ++i) {
+    const LightSpec& l = spec.lights[i];
     PathLight p;
     p.type = l.type == LightType::kSpot ? PathLight::Type::kSpot
              : l.type == LightType::kQuad ? PathLight::Type::kQuad
@@ -24,8 +26,36 @@ PathRenderSetup MakePathRenderSetup(const SceneSpec& spec) {
     p.cos_cone = static_cast<float>(std::cos(l.cone_deg * kDegToRad));
     p.cos_falloff_start = static_cast<float>(std::cos((l.cone_deg - l.falloff_deg) * kDegToRad));
     p.size = l.size.cast<float>();
-    s.lights.push_back(p);
+    if (l.Randomised()) {  // the same seven draws for every light, so one key never shifts another
+      Random rng = Random::For({spec.seed, static_cast<uint64_t>(scene_id), static_cast<uint64_t>(i), kLightStream});
+      const double u = rng.Uniform();
+      const double intensity = l.intensity_range ? (*l.intensity_range)[0] + u * ((*l.intensity_range)[1] - (*l.intensity_range)[0]) : l.intensity;
+      Eigen::Vector3f color = l.color;
+      for (int k = 0; k < 3; ++k) color[k] *= static_cast<float>(1 + l.color_jitter * rng.Uniform(-1, 1));
+      for (int k = 0; k < 3; ++k) p.position[k] += static_cast<float>(l.position_jitter[k] * rng.Uniform(-1, 1));
+      p.radiance = color * static_cast<float>(intensity);
+    }
+    out.push_back(p);
   }
+  return out;
+}
+
+std::string DescribeLightDraws(const SceneSpec& spec, int scene_id) {
+  const std::vector<PathLight> lights = ScenePathLights(spec, scene_id);
+  std::string out;
+  for (size_t i = 0; i < lights.size(); ++i) {
+    if (!spec.lights[i].Randomised()) continue;
+    const PathLight& l = lights[i];
+    char line[200];
+    std::snprintf(line, sizeof line, "%slight %zu: radiance (%.4g, %.4g, %.4g) at (%.4f, %.4f, %.4f)", out.empty() ? "" : ", ", i,
+                  l.radiance[0], l.radiance[1], l.radiance[2], l.position[0], l.position[1], l.position[2]);
+    out += line;
+  }
+  return out;
+}
+
+PathRenderSetup MakePathRenderSetup(const SceneSpec& spec) {
+  PathRenderSetup s;
   s.environment = LoadEnvironmentMaps(spec.render.environment, spec.ambient, spec.source);
   s.environment_visible = !spec.render.environment.maps.empty();
   return s;
@@ -77,7 +107,7 @@ PathTraceOptions MakePathOptions(const SceneSpec& spec, const PathRenderSetup& s
   o.frame_id = static_cast<uint64_t>(im_id);
   o.exposure = static_cast<float>(spec.render.exposure);
   o.clamp = static_cast<float>(spec.render.clamp);
-  o.lights = setup.lights;
+  o.lights = ScenePathLights(spec, scene_id);
   o.environment = &environment;
   o.environment_visible = setup.environment_visible;
   o.background = spec.background.color;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "libdata/scene_spec.h"
@@ -13,14 +14,20 @@
 
 namespace gtforge {
 
-// What stays fixed over a whole run: the lights and the (loaded, importance-sampled) environment
-// maps; each scene draws its environment from them (tools/pipelines/path_environment.h).
+// What stays fixed over a whole run: the (loaded, importance-sampled) environment maps; each
+// scene draws its environment from them (tools/pipelines/path_environment.h).
 struct PathRenderSetup {
-  std::vector<PathLight> lights;
   EnvironmentMaps environment;
   bool environment_visible = false;  // a map is seen where camera rays miss (unless background images)
 };
 PathRenderSetup MakePathRenderSetup(const SceneSpec& spec);
+
+// The spec's lights in the path tracer's units for scene `scene_id`: intensity_range,
+// color_jitter and position_jitter drawn from Random::For({seed, scene, light index, stream});
+// lights without them are the same in every scene.
+std::vector<PathLight> ScenePathLights(const SceneSpec& spec, int scene_id);
+// "light 0: radiance (r, g, b) at (x, y, z), ..." of the randomised lights (empty if none).
+std::string DescribeLightDraws(const SceneSpec& spec, int scene_id);
 
 // The material spec of each MeshLibrary entry of `gtforge render`: models, distractors, then
 // the support plane.
