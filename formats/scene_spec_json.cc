@@ -294,7 +294,8 @@ LightSpec ParseLight(const Node& l) {
     else if (type == "quad") light.type = LightType::kQuad;
     else l["type"].Fail("unknown light type " + Quote(type) + " (valid types: point, spot, quad)");
   }
-  std::vector<std::string> keys = {"type", "position", "intensity", "color"};
+  std::vector<std::string> keys = {"type", "position", "intensity", "color", "intensity_range", "color_jitter",
+                                   "position_jitter"};
   if (light.type != LightType::kPoint) keys.push_back("direction");
   if (light.type == LightType::kSpot) keys.insert(keys.end(), {"cone_deg", "falloff_deg"});
   if (light.type == LightType::kQuad) keys.push_back("size");
@@ -305,6 +306,14 @@ LightSpec ParseLight(const Node& l) {
     light.intensity = l["intensity"].InRange(0, kMaxIntensity);
   }
   if (l.Has("color")) light.color = l["color"].Color();
+  if (l.Has("intensity_range")) light.intensity_range = Range(l["intensity_range"], 0, kMaxIntensity);
+  if (l.Has("intensity") && l.Has("intensity_range")) l.Fail("give intensity or intensity_range, not both");
+  if (l.Has("color_jitter")) light.color_jitter = l["color_jitter"].InRange(0, 1);
+  if (l.Has("position_jitter")) {
+    const Node j = l["position_jitter"];
+    j.Numbers(3);
+    for (int i = 0; i < 3; ++i) light.position_jitter[i] = j.At(i).InRange(0, kMaxCoordinate);
+  }
   if (l.Has("direction")) light.direction = Direction(l["direction"]);
   if (l.Has("cone_deg")) light.cone_deg = l["cone_deg"].Double(0, 90, true, false);
   if (l.Has("falloff_deg")) light.falloff_deg = l["falloff_deg"].Double(0, 90, false, false);
@@ -312,6 +321,42 @@ LightSpec ParseLight(const Node& l) {
     l.Fail("falloff_deg must be <= cone_deg, got " + Num(light.falloff_deg) + " > " + Num(light.cone_deg));
   if (l.Has("size")) light.size = l["size"].PositiveVec2();
   return light;
+}
+
+// An equirect .exr / .hdr radiance map (its texels are checked when the renderer loads it).
+std::string RadianceMapFile(const Node& n, const fs::path& base_dir) {
+  const std::string path = n.File(base_dir);
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext != ".exr" && ext != ".hdr") n.Fail("expected an equirect .exr or .hdr file, got " + Quote(ext));
+  return path;
+}
+
+void ParseEnvironment(const Node& e, const fs::path& base_dir, EnvironmentSpec& env) {
+  e.Object({"color", "map", "maps", "intensity", "intensity_range", "rotation_deg", "rotation_deg_range"});
+  if (e.Has("color") + e.Has("map") + e.Has("maps") > 1) e.Fail("give one of color, map or maps");
+  if (e.Has("intensity") && e.Has("intensity_range")) e.Fail("give intensity or intensity_range, not both");
+  if (e.Has("rotation_deg") && e.Has("rotation_deg_range")) e.Fail("give rotation_deg or rotation_deg_range, not both");
+  if (e.Has("color")) {
+    const Node c = e["color"];
+    c.Numbers(3);
+    Eigen::Vector3f v;
+    for (int i = 0; i < 3; ++i) v[i] = static_cast<float>(c.At(i).InRange(0, kMaxIntensity));
+    env.color = v;
+  }
+  if (e.Has("map")) env.maps = {RadianceMapFile(e["map"], base_dir)};
+  if (e.Has("maps")) {
+    const Node maps = e["maps"];
+    if (maps.Array() == 0) maps.Fail("expected at least one map, got []");
+    for (size_t i = 0; i < maps.Array(); ++i) env.maps.push_back(RadianceMapFile(maps.At(i), base_dir));
+  }
+  if (e.Has("intensity")) env.intensity = e["intensity"].InRange(0, kMaxIntensity);
+  if (e.Has("intensity_range")) env.intensity_range = Range(e["intensity_range"], 0, kMaxIntensity);
+  if (e.Has("rotation_deg")) env.rotation_deg = e["rotation_deg"].InRange(-360, 360);
+  if (e.Has("rotation_deg_range")) {
+    if (env.maps.empty()) e["rotation_deg_range"].Fail("needs map or maps (a uniform environment has no rotation)");
+    env.rotation_deg_range = Range(e["rotation_deg_range"], -360, 360);
+  }
 }
 
 void ParseRender(const Node& n, const fs::path& base_dir, RenderSpec& r) {
@@ -354,26 +399,7 @@ void ParseRender(const Node& n, const fs::path& base_dir, RenderSpec& r) {
     if (sn.Has("read")) r.noise_read = sn["read"].Double(0, 1, false, false);
     if (sn.Has("shot")) r.noise_shot = sn["shot"].Double(0, 1, false, false);
   }
-  if (n.Has("environment")) {
-    const Node e = n["environment"];
-    e.Object({"color", "map", "intensity", "rotation_deg"});
-    if (e.Has("color") && e.Has("map")) e.Fail("give color or map, not both");
-    if (e.Has("color")) {
-      const Node c = e["color"];
-      c.Numbers(3);
-      Eigen::Vector3f v;
-      for (int i = 0; i < 3; ++i) v[i] = static_cast<float>(c.At(i).InRange(0, kMaxIntensity));
-      r.environment.color = v;
-    }
-    if (e.Has("map")) {
-      r.environment.map = e["map"].File(base_dir);
-      std::string ext = fs::path(r.environment.map).extension().string();
-      std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-      if (ext != ".exr" && ext != ".hdr") e["map"].Fail("expected an equirect .exr or .hdr file, got " + Quote(ext));
-    }
-    if (e.Has("intensity")) r.environment.intensity = e["intensity"].InRange(0, kMaxIntensity);
-    if (e.Has("rotation_deg")) r.environment.rotation_deg = e["rotation_deg"].InRange(-360, 360);
-  }
+  if (n.Has("environment")) ParseEnvironment(n["environment"], base_dir, r.environment);
 }
 
 }  // namespace
@@ -540,6 +566,8 @@ SceneSpec ParseSceneSpecJson(const json& spec, const fs::path& base_dir,
         ls.At(i)["type"].Fail("spot and quad lights need \"render\": {\"mode\": \"path\"}");
       if (!path_mode && ls.At(i).Has("color"))
         ls.At(i)["color"].Fail("light colours need \"render\": {\"mode\": \"path\"}");
+      for (const char* key : {"intensity_range", "color_jitter", "position_jitter"})
+        if (!path_mode && ls.At(i).Has(key)) ls.At(i)[key].Fail("light randomisation needs \"render\": {\"mode\": \"path\"}");
     }
   } else {
     s.lights.push_back(LightSpec{});  // no "lights" key: one default light

@@ -163,12 +163,22 @@ FrameBuffers DatasetGenerator::RenderImages(const ScenePlan& plan, const RayScen
 
 PathTraceResult DatasetGenerator::PathTraceRgb(const ScenePlan& plan, const RayScene& scene, int im_id,
                                                int threads, const Image8* background_image) const {
-  PathTraceOptions o = MakePathOptions(spec_, *path_, plan.scene_id, im_id, threads);
+  const EnvironmentSpec& env = spec_.render.environment;
+  const Environment environment = SceneEnvironment(env, path_->environment, DrawEnvironment(env, spec_.seed, plan.scene_id));
+  PathTraceOptions o = MakePathOptions(spec_, *path_, environment, plan.scene_id, im_id, threads);
   std::vector<const TriangleMesh*> meshes;
   for (int i = 0; i < library_.size(); ++i) meshes.push_back(&library_.mesh(i));
   o.materials = ResolveMaterials(plan.instances, meshes, MaterialSpecsByMesh(spec_), spec_.seed, plan.scene_id);
   o.background_image = background_image;
   return PathTraceFrame(scene, spec_.camera, plan.cam_from_world.at(im_id), o);
+}
+
+void DatasetGenerator::LogSceneDraws(int scene_id, ProgressReporter& reporter) const {
+  const EnvironmentSpec& env = spec_.render.environment;
+  std::string line = EnvironmentRandomised(env) ? DescribeEnvironmentDraw(env, DrawEnvironment(env, spec_.seed, scene_id)) : "";
+  const std::string lights = DescribeLightDraws(spec_, scene_id);
+  if (!lights.empty()) line += (line.empty() ? "" : ", ") + lights;
+  if (!line.empty()) reporter.Note("scene " + std::to_string(scene_id) + ": " + line);
 }
 
 SceneRays::SceneRays(const MeshLibrary& library, const ScenePlan& plan) : all(library, plan.instances) {
@@ -235,6 +245,7 @@ GenerationSummary DatasetGenerator::Run(const GeneratorOptions& o, ProgressRepor
   FrameWriter writer(o.threads, /*queued=*/1);
   for (const ScenePlan& plan : plans) {
     const SceneRays rays(library_, plan);
+    if (path_) LogSceneDraws(plan.scene_id, reporter);
     summary.triangles = std::max(summary.triangles, rays.all.triangle_count());
     auto bop = std::make_shared<BopScene>();
     bop->scene_id = plan.scene_id;
