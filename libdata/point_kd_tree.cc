@@ -3,71 +3,94 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 
 namespace gtforge {
 
 namespace {
+
 constexpr int kLeafSize = 8;
+
+double SquaredDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const double dx = a.x() - b.x(), dy = a.y() - b.y(), dz = a.z() - b.z();
+  return (dx * dx + dy * dy) + dz * dz;
+}
+
+// Squared distance from q to the box [lo, hi], summed as SquaredDistance sums: every per-axis
+// gap is at most the gap to any point of the box and rounding is monotonic, so the result is
+// never above the computed SquaredDistance to a point inside (pruning on it stays exact).
+double BoxSquaredDistance(const Eigen::Vector3d& q, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  auto gap = [&](int a) { return q[a] < lo[a] ? lo[a] - q[a] : q[a] > hi[a] ? q[a] - hi[a] : 0.0; };
+  const double dx = gap(0), dy = gap(1), dz = gap(2);
+  return (dx * dx + dy * dy) + dz * dz;
+}
+
 }  // namespace
 
 PointKdTree::PointKdTree(std::vector<Eigen::Vector3d> points) : points_(std::move(points)) {
   if (points_.empty()) throw std::invalid_argument("PointKdTree: no points");
+  input_index_.resize(points_.size());
+  std::iota(input_index_.begin(), input_index_.end(), 0);
   nodes_.reserve(2 * points_.size() / kLeafSize + 2);
   Build(0, static_cast<int>(points_.size()));
 }
 
 int PointKdTree::Build(int begin, int end) {
   const int id = static_cast<int>(nodes_.size());
-  nodes_.push_back({begin, end});
-  if (end - begin <= kLeafSize) return id;
   Eigen::Vector3d lo = points_[begin], hi = points_[begin];
   for (int i = begin + 1; i < end; ++i) {
     lo = lo.cwiseMin(points_[i]);
     hi = hi.cwiseMax(points_[i]);
   }
+  nodes_.push_back({begin, end, -1, -1, lo, hi});
+  if (end - begin <= kLeafSize) return id;
   int axis = 0;
   (hi - lo).maxCoeff(&axis);
   const int mid = begin + (end - begin) / 2;
-  std::nth_element(points_.begin() + begin, points_.begin() + mid, points_.begin() + end,
-                   [axis](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a[axis] < b[axis]; });
-  const double split = points_[mid][axis];  // before the recursion reorders the halves
+  // Points and their input indices move together.
+  std::vector<int> order(end - begin);
+  std::iota(order.begin(), order.end(), begin);
+  std::nth_element(order.begin(), order.begin() + (mid - begin), order.end(),
+                   [&](int a, int b) { return points_[a][axis] < points_[b][axis]; });
+  std::vector<Eigen::Vector3d> p(order.size());
+  std::vector<int> index(order.size());
+  for (size_t k = 0; k < order.size(); ++k) {
+    p[k] = points_[order[k]];
+    index[k] = input_index_[order[k]];
+  }
+  std::copy(p.begin(), p.end(), points_.begin() + begin);
+  std::copy(index.begin(), index.end(), input_index_.begin() + begin);
   const int left = Build(begin, mid);
   const int right = Build(mid, end);
-  Node& n = nodes_[id];  // after the recursion: push_back may have moved the vector
-  n.axis = axis;
-  n.split = split;
-  n.left = left;
-  n.right = right;
+  nodes_[id].left = left;  // after the recursion: push_back may have moved the vector
+  nodes_[id].right = right;
   return id;
 }
 
-// `off` holds, per axis, how far q lies outside the current node's cell along that axis (as
-// far as the splits above have cut it) and `cell_sq` their sum of squares: a lower bound on the
-// squared distance to any point of the cell (Arya & Mount's incremental distance, as nanoflann).
-void PointKdTree::Search(int id, const Eigen::Vector3d& q, double& best_sq, Eigen::Vector3d& off, double cell_sq) const {
+void PointKdTree::Search(int id, const Eigen::Vector3d& q, double& best_sq, int& best) const {
   const Node& n = nodes_[id];
-  if (n.axis < 0) {
-    for (int i = n.begin; i < n.end; ++i) best_sq = std::min(best_sq, (points_[i] - q).squaredNorm());
+  if (n.left < 0) {
+    for (int i = n.begin; i < n.end; ++i) {
+      const double d = SquaredDistance(points_[i], q);
+      if (d < best_sq) best_sq = d, best = i;
+    }
     return;
   }
-  // Left holds coordinates <= split, right >= split (the median itself is on the right).
-  const double d = q[n.axis] - n.split;
-  const int near = d < 0 ? n.left : n.right, far = d < 0 ? n.right : n.left;
-  Search(near, q, best_sq, off, cell_sq);
-  const double old = off[n.axis];
-  const double far_sq = cell_sq - old * old + d * d;
-  if (far_sq <= best_sq) {
-    off[n.axis] = d;
-    Search(far, q, best_sq, off, far_sq);
-    off[n.axis] = old;
-  }
+  const Node& l = nodes_[n.left];
+  const Node& r = nodes_[n.right];
+  const double dl = BoxSquaredDistance(q, l.lo, l.hi), dr = BoxSquaredDistance(q, r.lo, r.hi);
+  const bool left_first = dl <= dr;
+  const double d_near = left_first ? dl : dr, d_far = left_first ? dr : dl;
+  if (d_near < best_sq) Search(left_first ? n.left : n.right, q, best_sq, best);
+  if (d_far < best_sq) Search(left_first ? n.right : n.left, q, best_sq, best);
 }
 
-double PointKdTree::NearestDistance(const Eigen::Vector3d& q) const {
-  double best_sq = std::numeric_limits<double>::infinity();
-  Eigen::Vector3d off = Eigen::Vector3d::Zero();
-  Search(0, q, best_sq, off, 0.0);
+double PointKdTree::NearestDistance(const Eigen::Vector3d& q, int* hint) const {
+  int best = hint && *hint >= 0 ? *hint : 0;
+  double best_sq = SquaredDistance(points_[best], q);
+  if (BoxSquaredDistance(q, nodes_[0].lo, nodes_[0].hi) < best_sq) Search(0, q, best_sq, best);
+  if (hint) *hint = best;
   return std::sqrt(best_sq);
 }
 

@@ -1,6 +1,9 @@
 // A static 3D k-d tree over a point set for exact nearest-neighbour distances (ADD-S / ADI, as
 // scipy's cKDTree answers them in bop_toolkit's pose_error.adi). Median splits on the widest
-// axis, leaves of up to 8 points; queries prune by the distance to each cell (incremental).
+// axis, leaves of up to 8 points, each node with the tight bounding box of its points; a query
+// visits the nearer child first and skips a node whose box is no nearer than the best point so
+// far. Starting from a hint (e.g. the previous query's nearest point, when queries come in a
+// spatially coherent order such as points()) makes that bound tight from the start.
 #pragma once
 
 #include <Eigen/Core>
@@ -11,21 +14,25 @@ namespace gtforge {
 class PointKdTree {
  public:
   explicit PointKdTree(std::vector<Eigen::Vector3d> points);
-  // Euclidean distance from `q` to the nearest point; the tree must not be empty.
-  double NearestDistance(const Eigen::Vector3d& q) const;
+  // Euclidean distance from `q` to the nearest point; exact whatever the hint. `hint`, when
+  // given: in, an index into points() to start from (or -1); out, the index of a nearest point.
+  double NearestDistance(const Eigen::Vector3d& q, int* hint = nullptr) const;
   size_t size() const { return points_.size(); }
+  // The points in the tree's storage order (spatially coherent), and each one's input index.
+  const std::vector<Eigen::Vector3d>& points() const { return points_; }
+  const std::vector<int>& input_index() const { return input_index_; }
 
  private:
   struct Node {
     int begin = 0, end = 0;        // points_[begin, end) below this node
-    int axis = -1;                 // -1: leaf
-    double split = 0;              // coordinate of the median point on `axis`
-    int left = -1, right = -1;     // children
+    int left = -1, right = -1;     // children; -1: leaf
+    Eigen::Vector3d lo, hi;        // bounding box of its points
   };
   int Build(int begin, int end);
-  void Search(int node, const Eigen::Vector3d& q, double& best_sq, Eigen::Vector3d& off, double cell_sq) const;
+  void Search(int node, const Eigen::Vector3d& q, double& best_sq, int& best) const;
 
   std::vector<Eigen::Vector3d> points_;
+  std::vector<int> input_index_;
   std::vector<Node> nodes_;
 };
 

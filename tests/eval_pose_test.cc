@@ -117,6 +117,36 @@ TEST(PoseError, AdiMatchesBruteForce) {
   }
 }
 
+// The k-d tree's box pruning and hints never change a distance: every query (near the points,
+// far outside their box, on a duplicate) gives exactly the brute-force minimum, from any hint,
+// and hands back the index of a point at that distance.
+TEST(PointKdTree, ExactFromAnyHint) {
+  std::mt19937 rng(9);
+  std::normal_distribution<double> n(0, 0.05);
+  std::uniform_int_distribution<int> pick(0, 2199);
+  std::vector<Vector3d> pts;
+  for (int i = 0; i < 2000; ++i) pts.emplace_back(n(rng), n(rng), 0.2 * n(rng));
+  for (int i = 0; i < 200; ++i) pts.push_back(pts[i]);  // exact duplicates
+  const PointKdTree tree(pts);
+  ASSERT_EQ(tree.points().size(), pts.size());
+  for (size_t k = 0; k < pts.size(); ++k) ASSERT_EQ(tree.points()[k], pts[tree.input_index()[k]]);
+  for (int k = 0; k < 600; ++k) {
+    const double scale = k < 200 ? 0.01 : k < 400 ? 0.3 : 3.0;  // near, beside, far away
+    const Vector3d q = pts[pick(rng)] + scale * Vector3d(n(rng), n(rng), n(rng)) / 0.05;
+    double best = INFINITY;
+    for (const Vector3d& p : pts) {
+      const Vector3d d = p - q;
+      best = std::min(best, (d.x() * d.x() + d.y() * d.y()) + d.z() * d.z());
+    }
+    int hint = k % 3 == 0 ? -1 : pick(rng);
+    EXPECT_EQ(tree.NearestDistance(q, &hint), std::sqrt(best)) << "query " << k;
+    ASSERT_GE(hint, 0);
+    const Vector3d d = tree.points()[hint] - q;
+    EXPECT_EQ((d.x() * d.x() + d.y() * d.y()) + d.z() * d.z(), best) << "query " << k;
+    EXPECT_EQ(tree.NearestDistance(q), std::sqrt(best)) << "query " << k;
+  }
+}
+
 // bop_toolkit's formulas written again in numpy (get_symmetry_transformations with
 // transform.rotation_matrix, mssd, mspd, add, adi by brute force, proj, re, te), run on a model
 // with a discrete and a continuous symmetry and compared with the C++ errors.
