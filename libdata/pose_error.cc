@@ -81,15 +81,33 @@ double TranslationError(const Eigen::Vector3d& t_est, const Eigen::Vector3d& t_g
   return (t_gt - t_est).norm();
 }
 
-// min over S of max over x of dist(x, S): the inner max stops once it passes the best so far
-// (it can only grow), which leaves the minimum exact.
+// min over S of max over x of dist(x, S), exactly, with most of the work skipped: a spread
+// sample of the points gives each S a lower bound on its max; the symmetries are then taken in
+// increasing bound order, one whose bound is not below the best so far is skipped, and the
+// inner max starts at the point that set the best (the likeliest to be large again) and stops
+// once it reaches the best (it can only grow). Every max taken to the end is over all points,
+// so the minimum is the same number as the plain double loop's.
 template <typename Dist>
 static double MinMaxOverSymmetries(const std::vector<ModelSymmetry>& symmetries, size_t n, Dist dist) {
-  double best = std::numeric_limits<double>::infinity();
+  const size_t stride = std::max<size_t>(1, n / 64);
+  std::vector<std::pair<double, size_t>> bound(symmetries.size());  // (sample max, symmetry)
   for (size_t s = 0; s < symmetries.size(); ++s) {
-    double worst = 0;
-    for (size_t i = 0; i < n && worst < best; ++i) worst = std::max(worst, dist(s, i));
-    best = std::min(best, worst);
+    double m = 0;
+    for (size_t i = 0; i < n; i += stride) m = std::max(m, dist(s, i));
+    bound[s] = {m, s};
+  }
+  std::sort(bound.begin(), bound.end());
+  double best = std::numeric_limits<double>::infinity();
+  size_t best_point = 0;
+  for (const auto& [lower, s] : bound) {
+    if (lower >= best) break;  // sorted: no later symmetry can be below the best either
+    double worst = std::max(lower, dist(s, best_point));
+    size_t worst_point = best_point;
+    for (size_t i = 0; i < n && worst < best; ++i) {
+      const double d = dist(s, i);
+      if (d > worst) worst = d, worst_point = i;
+    }
+    if (worst < best) best = worst, best_point = worst_point;
   }
   return best;
 }

@@ -97,11 +97,10 @@ int BenchEvalPose(const EvalPoseBenchArgs& a) {
   double sink = 0;
   auto per_type = [&](const char* name, const std::function<double(const Pair&)>& fn) {
     std::vector<double> out(pairs.size());
-    double s1 = 0, sn = 0;
-    for (int threads : {1, a.threads}) {
-      const double s = SecondsOf([&] { ParallelFor(static_cast<int>(pairs.size()), threads, [&](int i) { out[i] = fn(pairs[i]); }); });
-      (threads == 1 ? s1 : sn) = s;
-    }
+    auto run = [&](int threads) {
+      return SecondsOf([&] { ParallelFor(static_cast<int>(pairs.size()), threads, [&](int i) { out[i] = fn(pairs[i]); }); });
+    };
+    const double s1 = run(1), sn = a.threads == 1 ? s1 : run(a.threads);
     for (double v : out) sink += v;
     std::printf("  %-26s %8.0f est/s %8.0f est/s %7.2fx  (%.3f s, %.3f s)\n", name, estimates / s1, estimates / sn,
                 s1 / sn, s1, sn);
