@@ -6,6 +6,8 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "libdata/parallel.h"
+
 namespace gtforge {
 
 namespace {
@@ -21,20 +23,66 @@ std::vector<int> StableDescending(const std::vector<double>& scores) {
   return order;
 }
 
-// evaluateImg's result for one cell: the kept detections' scores (sorted) and, per IoU threshold,
-// whether each was matched.
+// evaluateImg's result for one cell: the kept detections' scores (sorted) and, per area range
+// and IoU threshold, whether each was matched and whether it is ignored.
 struct CellMatches {
   int image = 0;
-  long long num_gt = 0;
   std::vector<double> scores;
-  std::vector<std::vector<char>> matched;  // [t][d]
+  struct Area {
+    long long num_gt = 0;                    // GTs in the range
+    std::vector<std::vector<char>> matched;  // [t][d]
+    std::vector<std::vector<char>> ignored;  // [t][d]
+  };
+  std::vector<Area> areas;  // per params.area_ranges
 };
+
+bool Outside(long long area, const std::pair<double, double>& range) {
+  return static_cast<double>(area) < range.first || static_cast<double>(area) > range.second;
+}
+
+// evaluateImg for one area range, on the detections' IoUs with the GTs (input GT order).
+CellMatches::Area MatchInRange(const std::vector<CocoMaskRef>& dts, const std::vector<CocoMaskRef>& gts,
+                               const std::vector<std::vector<double>>& ious, const std::pair<double, double>& range,
+                               const CocoEvalParams& p) {
+  CellMatches::Area a;
+  const size_t G = gts.size(), D = dts.size();
+  std::vector<char> gt_ignored(G);
+  std::vector<int> gt_order;  // kept GTs first, then the ignored ones (np.argsort, mergesort)
+  for (size_t g = 0; g < G; ++g) {
+    gt_ignored[g] = Outside(gts[g].area, range);
+    if (!gt_ignored[g]) gt_order.push_back(static_cast<int>(g)), ++a.num_gt;
+  }
+  for (size_t g = 0; g < G; ++g)
+    if (gt_ignored[g]) gt_order.push_back(static_cast<int>(g));
+  for (double t : p.iou_thresholds) {
+    std::vector<char> gt_taken(G, 0), dt_matched(D, 0), dt_ignored(D, 0);
+    for (size_t d = 0; d < D && G > 0; ++d) {
+      double best = std::min(t, 1 - 1e-10);
+      int match = -1;
+      for (int g : gt_order) {
+        if (gt_taken[g]) continue;
+        if (match > -1 && !gt_ignored[match] && gt_ignored[g]) break;
+        if (ious[d][g] < best) continue;
+        best = ious[d][g];
+        match = g;
+      }
+      if (match < 0) continue;
+      gt_taken[match] = 1;
+      dt_matched[d] = 1;
+      dt_ignored[d] = gt_ignored[match];
+    }
+    for (size_t d = 0; d < D; ++d)
+      if (!dt_matched[d] && Outside(dts[d].area, range)) dt_ignored[d] = 1;
+    a.matched.push_back(std::move(dt_matched));
+    a.ignored.push_back(std::move(dt_ignored));
+  }
+  return a;
+}
 
 CellMatches EvaluateCell(const CocoEvalCell& c, const CocoEvalParams& p) {
   if (c.dts.size() != c.dt_scores.size()) throw std::invalid_argument("EvaluateCocoMasks: dts and dt_scores differ in size");
   CellMatches m;
   m.image = c.image;
-  m.num_gt = static_cast<long long>(c.gts.size());
   std::vector<int> order = StableDescending(c.dt_scores);
   if (order.size() > static_cast<size_t>(p.max_dets.back())) order.resize(p.max_dets.back());
   std::vector<CocoMaskRef> dts;
@@ -43,32 +91,13 @@ CellMatches EvaluateCell(const CocoEvalCell& c, const CocoEvalParams& p) {
     m.scores.push_back(c.dt_scores[d]);
   }
   const std::vector<std::vector<double>> ious = CocoIouMatrix(dts, c.gts);
-  const size_t G = c.gts.size(), D = dts.size();
-  for (double t : p.iou_thresholds) {
-    std::vector<char> gt_taken(G, 0), dt_matched(D, 0);
-    if (G > 0) {
-      for (size_t d = 0; d < D; ++d) {
-        double best = std::min(t, 1 - 1e-10);
-        int match = -1;
-        for (size_t g = 0; g < G; ++g) {
-          if (gt_taken[g]) continue;
-          if (ious[d][g] < best) continue;
-          best = ious[d][g];
-          match = static_cast<int>(g);
-        }
-        if (match < 0) continue;
-        gt_taken[match] = 1;
-        dt_matched[d] = 1;
-      }
-    }
-    m.matched.push_back(std::move(dt_matched));
-  }
+  for (const auto& range : p.area_ranges) m.areas.push_back(MatchInRange(dts, c.gts, ious, range, p));
   return m;
 }
 
-// accumulate() for one category and maxDet: fills precision[t][r] (when `precision` is given)
-// and recall[t]. `cells` hold at least one GT or detection each, in image order.
-void Accumulate(const std::vector<const CellMatches*>& cells, int max_det, const CocoEvalParams& p,
+// accumulate() for one category, area range and maxDet: fills precision[t][r] (when `precision`
+// is given) and recall[t]. `cells` hold at least one GT or detection each, in image order.
+void Accumulate(const std::vector<const CellMatches*>& cells, size_t area, int max_det, const CocoEvalParams& p,
                 std::vector<std::vector<double>>* precision, std::vector<double>& recall) {
   std::vector<double> scores;
   std::vector<std::pair<const CellMatches*, int>> source;  // (cell, detection index)
@@ -79,7 +108,7 @@ void Accumulate(const std::vector<const CellMatches*>& cells, int max_det, const
       scores.push_back(c->scores[d]);
       source.push_back({c, d});
     }
-    npig += c->num_gt;
+    npig += c->areas[area].num_gt;
   }
   if (cells.empty() || npig == 0) return;  // stays -1
   const std::vector<int> order = StableDescending(scores);
@@ -89,7 +118,8 @@ void Accumulate(const std::vector<const CellMatches*>& cells, int max_det, const
     double tp = 0, fp = 0;
     for (size_t i = 0; i < nd; ++i) {
       const auto [cell, d] = source[order[i]];
-      (cell->matched[t][d] ? tp : fp) += 1;
+      const CellMatches::Area& a = cell->areas[area];
+      if (!a.ignored[t][d]) (a.matched[t][d] ? tp : fp) += 1;  // an ignored one repeats the last point
       rc[i] = tp / static_cast<double>(npig);
       pr[i] = tp / (fp + tp + kSpacingOne);
     }
@@ -148,42 +178,53 @@ double CategoryApAt(const CocoCategoryScores& c, size_t t) { return MeanOfValid(
 double CategoryAr(const CocoCategoryScores& c) { return c.recall.empty() ? -1 : MeanOfValid(c.recall.back()); }
 
 CocoMaskScores EvaluateCocoMasks(const std::vector<CocoEvalCell>& cells, const std::vector<int>& categories,
-                                 const CocoEvalParams& p) {
-  if (p.max_dets.empty() || p.iou_thresholds.empty()) throw std::invalid_argument("EvaluateCocoMasks: empty parameters");
+                                 const CocoEvalParams& p, int threads) {
+  if (p.max_dets.empty() || p.iou_thresholds.empty() || p.area_ranges.empty())
+    throw std::invalid_argument("EvaluateCocoMasks: empty parameters");
   CocoMaskScores s;
   s.params = p;
-  std::map<int, std::vector<CellMatches>> by_category;
+  std::vector<const CocoEvalCell*> scored;
   for (const CocoEvalCell& c : cells) {
     if (c.gts.empty() && c.dts.empty()) continue;  // evaluateImg returns None
     if (std::find(categories.begin(), categories.end(), c.category) == categories.end()) continue;
-    by_category[c.category].push_back(EvaluateCell(c, p));
+    scored.push_back(&c);
   }
-  const size_t T = p.iou_thresholds.size(), R = p.rec_thresholds.size(), M = p.max_dets.size();
-  std::vector<double> all_precision;
-  std::vector<std::vector<double>> all_recall(M);
+  std::vector<CellMatches> matches(scored.size());
+  ParallelFor(static_cast<int>(scored.size()), threads, [&](int i) { matches[i] = EvaluateCell(*scored[i], p); });
+  std::map<int, std::vector<const CellMatches*>> by_category;
+  for (size_t i = 0; i < scored.size(); ++i) by_category[scored[i]->category].push_back(&matches[i]);
+  const size_t T = p.iou_thresholds.size(), R = p.rec_thresholds.size(), M = p.max_dets.size(), A = p.area_ranges.size();
+  std::vector<std::vector<double>> area_precision(A), area_recall(A);  // maxDets[-1], every category
+  std::vector<std::vector<double>> all_recall(M);                       // area 'all', per maxDets
   for (int k : categories) {
     CocoCategoryScores cs;
     cs.category = k;
-    cs.precision.assign(T, std::vector<double>(R, -1.0));
-    cs.recall.assign(M, std::vector<double>(T, -1.0));
-    std::vector<CellMatches>& ms = by_category[k];
-    std::stable_sort(ms.begin(), ms.end(), [](const CellMatches& a, const CellMatches& b) { return a.image < b.image; });
-    std::vector<const CellMatches*> ptrs;
-    for (const CellMatches& m : ms) {
-      ptrs.push_back(&m);
-      cs.num_gt += m.num_gt;
-      cs.num_dt += static_cast<long long>(m.scores.size());
+    std::vector<const CellMatches*>& ptrs = by_category[k];
+    std::stable_sort(ptrs.begin(), ptrs.end(), [](const CellMatches* a, const CellMatches* b) { return a->image < b->image; });
+    for (const CellMatches* m : ptrs) {
+      cs.num_gt += m->areas[0].num_gt;
+      cs.num_dt += static_cast<long long>(m->scores.size());
     }
-    for (size_t m = 0; m < M; ++m)
-      Accumulate(ptrs, p.max_dets[m], p, m + 1 == M ? &cs.precision : nullptr, cs.recall[m]);
+    for (size_t a = 0; a < A; ++a) {
+      std::vector<std::vector<double>> precision(T, std::vector<double>(R, -1.0));
+      std::vector<std::vector<double>> recall(M, std::vector<double>(T, -1.0));
+      for (size_t m = 0; m < M; ++m) {
+        if (a > 0 && m + 1 < M) continue;  // other areas: summarize() reads maxDets[-1] only
+        Accumulate(ptrs, a, p.max_dets[m], p, m + 1 == M ? &precision : nullptr, recall[m]);
+      }
+      for (const std::vector<double>& row : precision) area_precision[a].insert(area_precision[a].end(), row.begin(), row.end());
+      area_recall[a].insert(area_recall[a].end(), recall.back().begin(), recall.back().end());
+      if (a > 0) continue;
+      for (size_t m = 0; m < M; ++m) all_recall[m].insert(all_recall[m].end(), recall[m].begin(), recall[m].end());
+      cs.precision = std::move(precision);
+      cs.recall = std::move(recall);
+    }
     std::vector<double> flat;
     for (const std::vector<double>& row : cs.precision) flat.insert(flat.end(), row.begin(), row.end());
     cs.ap = MeanOfValid(flat);
-    all_precision.insert(all_precision.end(), flat.begin(), flat.end());
-    for (size_t m = 0; m < M; ++m) all_recall[m].insert(all_recall[m].end(), cs.recall[m].begin(), cs.recall[m].end());
     s.categories.push_back(std::move(cs));
   }
-  s.ap = MeanOfValid(all_precision);
+  s.ap = MeanOfValid(area_precision[0]);
   // AP at one IoU threshold: the thresholds equal to it (np.where(iouThr == p.iouThrs)).
   auto ap_at = [&](double iou) {
     std::vector<double> v;
@@ -195,6 +236,10 @@ CocoMaskScores EvaluateCocoMasks(const std::vector<CocoEvalCell>& cells, const s
   s.ap50 = ap_at(0.5);
   s.ap75 = ap_at(0.75);
   for (size_t m = 0; m < M; ++m) s.ar.push_back(MeanOfValid(all_recall[m]));
+  for (size_t a = 0; a < A; ++a) {
+    s.ap_by_area.push_back(MeanOfValid(area_precision[a]));
+    s.ar_by_area.push_back(MeanOfValid(area_recall[a]));
+  }
   return s;
 }
 

@@ -1,6 +1,6 @@
 // COCO-style instance-mask AP and AR exactly as pycocotools' COCOeval computes them for
-// iouType 'segm' (evaluate + accumulate + summarize) with iscrowd = 0 everywhere, area range 'all'
-// and the default parameters: IoU thresholds np.linspace(.5, .95, 10), recall thresholds
+// iouType 'segm' (evaluate + accumulate + summarize) with iscrowd = 0 everywhere, its four area
+// ranges and the default parameters: IoU thresholds np.linspace(.5, .95, 10), recall thresholds
 // np.linspace(0, 1, 101), maxDets [1, 10, 100]. In memory, no I/O (docs/eval_mask.md).
 //
 // evaluateImg, per image and category: detections sorted by score (stable: ties keep input
@@ -12,9 +12,15 @@
 // tp / (tp + fp + eps) made monotone from the right, sampled at the first detection whose recall
 // reaches each recall threshold (0 past the last recall). A category without GT has precision
 // and recall -1 and is left out of every mean; one with GT and no detection scores 0.
+// Area ranges [lo, hi] (pycocotools' areaRng, both ends inclusive, areas in pixels of the mask):
+// a GT outside the range is ignored (evaluateImg puts it after the others; a detection matched
+// to it is ignored, and one matched to a kept GT stops the search before the ignored ones); an
+// unmatched detection outside the range is ignored; ignored detections count neither as TP nor
+// FP, ignored GTs not in the recall denominator.
 #pragma once
 
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 #include "libdata/mask_rle.h"
@@ -39,6 +45,9 @@ struct CocoEvalParams {
   std::vector<double> iou_thresholds;  // np.linspace(.5, .95, 10)
   std::vector<double> rec_thresholds;  // np.linspace(0, 1, 101)
   std::vector<int> max_dets{1, 10, 100};
+  // areaRng: all [0, 1e5^2], small [0, 32^2], medium [32^2, 96^2], large [96^2, 1e5^2]; the
+  // first must be 'all' (the per-category tables are of it).
+  std::vector<std::pair<double, double>> area_ranges{{0, 1e10}, {0, 1024}, {1024, 9216}, {9216, 1e10}};
 };
 CocoEvalParams DefaultCocoEvalParams();
 // np.linspace(start, stop, num) bit for bit: i * ((stop - start) / (num - 1)) + start, the last stop.
@@ -59,12 +68,16 @@ struct CocoMaskScores {
   // summarize()'s stats for area 'all': AP@[.5:.95], AP50, AP75 (maxDets 100), AR per maxDets.
   double ap = -1, ap50 = -1, ap75 = -1;
   std::vector<double> ar;  // AR1, AR10, AR100
+  // summarize()'s AP and AR (maxDets[-1]) per area range, in params.area_ranges order: [0] is
+  // 'all' (= ap, ar.back()), then APs/APm/APl and ARs/ARm/ARl; -1 when no GT is in the range.
+  std::vector<double> ap_by_area, ar_by_area;
 };
 
 // Runs evaluate and accumulate over `cells` for the listed categories (cells of other categories
-// are not scored; pycocotools' catIds are the GT file's categories).
+// are not scored; pycocotools' catIds are the GT file's categories). The cells' IoUs and
+// matching run on `threads` threads; the result does not depend on their number.
 CocoMaskScores EvaluateCocoMasks(const std::vector<CocoEvalCell>& cells, const std::vector<int>& categories,
-                                 const CocoEvalParams& params = DefaultCocoEvalParams());
+                                 const CocoEvalParams& params = DefaultCocoEvalParams(), int threads = 1);
 
 // A category's AP at IoU threshold index t (mean of precision[t] over the recall thresholds) and
 // its AR at maxDets[-1] (mean of recall over t); -1 without GT.

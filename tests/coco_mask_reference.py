@@ -1,10 +1,11 @@
 """Independent reference for tests/eval_mask_test.cc: pycocotools' COCOeval (segm, iscrowd 0,
-area 'all', default parameters) and clean-pvnet's AP70, written again from their definitions in
-numpy, with its own COCO compressed-RLE decoder. No gtforge code is used.
+its area ranges, default parameters) and clean-pvnet's AP70, written again from their definitions
+in numpy, with its own COCO compressed-RLE decoder. No gtforge code is used.
 
 usage: coco_mask_reference.py IN.json RESULTS.json OUT.json
 IN.json: {"height", "width", "categories": [...], "images": [{"scene_id", "im_id", "target": bool,
-          "gts": [{"obj_id", "visib_fract", "mask": row-major 0/1 list}], "inst_count": {obj: n}}]}
+          "gts": [{"obj_id", "visib_fract", "mask": row-major 0/1 list}], "inst_count": {obj: n}}],
+          "area_ranges": optional [[lo, hi], ...], default pycocotools' all, small, medium, large}
 RESULTS.json: the BOP/COCO segmentation results list given to gtforge.
 """
 import json
@@ -79,16 +80,24 @@ def main():
     max_dets = [1, 10, 100]
     T, R, K, M = len(iou_thrs), len(rec_thrs), len(cats), len(max_dets)
 
-    def evaluate_img(n, c):
+    area_rngs = inp.get("area_ranges", [[0 ** 2, 1e5 ** 2], [0 ** 2, 32 ** 2], [32 ** 2, 96 ** 2], [96 ** 2, 1e5 ** 2]])
+    A = len(area_rngs)
+
+    def evaluate_img(n, c, rng):
         g = gts.get((n, c), [])
         d = dts.get((n, c), [])
         if not g and not d:
             return None
+        g_ig = np.array([m.sum() < rng[0] or m.sum() > rng[1] for m in g], dtype=bool)
+        gtind = np.argsort(g_ig, kind="mergesort")
+        g = [g[i] for i in gtind]
+        g_ig = g_ig[gtind]
         order = np.argsort([-s for s, _ in d], kind="mergesort")
         d = [d[i] for i in order[:max_dets[-1]]]
         ious = np.array([[iou(dm, gm) for gm in g] for _, dm in d]).reshape(len(d), len(g))
         dtm = np.zeros((T, len(d)))
         gtm = np.zeros((T, len(g)))
+        dt_ig = np.zeros((T, len(d)), dtype=bool)
         if len(g) and len(d):
             for ti, t in enumerate(iou_thrs):
                 for di in range(len(d)):
@@ -97,63 +106,72 @@ def main():
                     for gi in range(len(g)):
                         if gtm[ti, gi] > 0:
                             continue
+                        if m > -1 and not g_ig[m] and g_ig[gi]:
+                            break
                         if ious[di, gi] < best:
                             continue
                         best = ious[di, gi]
                         m = gi
                     if m == -1:
                         continue
+                    dt_ig[ti, di] = g_ig[m]
                     dtm[ti, di] = m + 1
                     gtm[ti, m] = di + 1
-        return {"scores": [s for s, _ in d], "dtm": dtm, "ngt": len(g)}
+        out_of_range = np.array([dm.sum() < rng[0] or dm.sum() > rng[1] for _, dm in d], dtype=bool).reshape(1, len(d))
+        dt_ig = np.logical_or(dt_ig, np.logical_and(dtm == 0, np.repeat(out_of_range, T, 0)))
+        return {"scores": [s for s, _ in d], "dtm": dtm, "dt_ig": dt_ig, "ngt": int(np.sum(~g_ig))}
 
-    evals = {(n, c): evaluate_img(n, c) for c in cats for n in range(len(images))}
-    precision = -np.ones((T, R, K, M))
-    recall = -np.ones((T, K, M))
+    evals = {(n, c, a): evaluate_img(n, c, area_rngs[a]) for c in cats for a in range(A) for n in range(len(images))}
+    precision = -np.ones((T, R, K, A, M))
+    recall = -np.ones((T, K, A, M))
     for ki, c in enumerate(cats):
-        for mi, md in enumerate(max_dets):
-            E = [evals[(n, c)] for n in range(len(images)) if evals[(n, c)] is not None]
-            if not E:
-                continue
-            scores = np.concatenate([np.array(e["scores"][:md], dtype=float) for e in E])
-            inds = np.argsort(-scores, kind="mergesort")
-            dtm = np.concatenate([e["dtm"][:, :md] for e in E], axis=1)[:, inds]
-            npig = sum(e["ngt"] for e in E)
-            if npig == 0:
-                continue
-            tps = dtm > 0
-            fps = np.logical_not(dtm > 0)
-            tp_sum = np.cumsum(tps, axis=1).astype(float)
-            fp_sum = np.cumsum(fps, axis=1).astype(float)
-            for t in range(T):
-                tp, fp = tp_sum[t], fp_sum[t]
-                nd = len(tp)
-                rc = tp / npig
-                pr = tp / (fp + tp + np.spacing(1))
-                recall[t, ki, mi] = rc[-1] if nd else 0
-                pr = pr.tolist()
-                for i in range(nd - 1, 0, -1):
-                    if pr[i] > pr[i - 1]:
-                        pr[i - 1] = pr[i]
-                q = np.zeros(R)
-                for ri, pi in enumerate(np.searchsorted(rc, rec_thrs, side="left")):
-                    if pi >= nd:
-                        break
-                    q[ri] = pr[pi]
-                precision[t, :, ki, mi] = q
+        for a in range(A):
+            for mi, md in enumerate(max_dets):
+                E = [evals[(n, c, a)] for n in range(len(images)) if evals[(n, c, a)] is not None]
+                if not E:
+                    continue
+                scores = np.concatenate([np.array(e["scores"][:md], dtype=float) for e in E])
+                inds = np.argsort(-scores, kind="mergesort")
+                dtm = np.concatenate([e["dtm"][:, :md] for e in E], axis=1)[:, inds]
+                dt_ig = np.concatenate([e["dt_ig"][:, :md] for e in E], axis=1)[:, inds]
+                npig = sum(e["ngt"] for e in E)
+                if npig == 0:
+                    continue
+                tps = np.logical_and(dtm > 0, np.logical_not(dt_ig))
+                fps = np.logical_and(np.logical_not(dtm > 0), np.logical_not(dt_ig))
+                tp_sum = np.cumsum(tps, axis=1).astype(float)
+                fp_sum = np.cumsum(fps, axis=1).astype(float)
+                for t in range(T):
+                    tp, fp = tp_sum[t], fp_sum[t]
+                    nd = len(tp)
+                    rc = tp / npig
+                    pr = tp / (fp + tp + np.spacing(1))
+                    recall[t, ki, a, mi] = rc[-1] if nd else 0
+                    pr = pr.tolist()
+                    for i in range(nd - 1, 0, -1):
+                        if pr[i] > pr[i - 1]:
+                            pr[i - 1] = pr[i]
+                    q = np.zeros(R)
+                    for ri, pi in enumerate(np.searchsorted(rc, rec_thrs, side="left")):
+                        if pi >= nd:
+                            break
+                        q[ri] = pr[pi]
+                    precision[t, :, ki, a, mi] = q
 
     def mean_valid(s):
         s = s[s > -1]
         return float(np.mean(s)) if s.size else -1.0
 
     out = {
-        "AP": mean_valid(precision[:, :, :, 2]),
-        "AP50": mean_valid(precision[np.where(iou_thrs == 0.5)[0]][:, :, :, 2]),
-        "AP75": mean_valid(precision[np.where(iou_thrs == 0.75)[0]][:, :, :, 2]),
-        "AR1": mean_valid(recall[:, :, 0]),
-        "AR10": mean_valid(recall[:, :, 1]),
-        "AR100": mean_valid(recall[:, :, 2]),
-        "category_ap": {str(c): mean_valid(precision[:, :, ki, 2]) for ki, c in enumerate(cats)},
+        "AP": mean_valid(precision[:, :, :, 0, 2]),
+        "AP50": mean_valid(precision[np.where(iou_thrs == 0.5)[0]][:, :, :, 0, 2]),
+        "AP75": mean_valid(precision[np.where(iou_thrs == 0.75)[0]][:, :, :, 0, 2]),
+        "AR1": mean_valid(recall[:, :, 0, 0]),
+        "AR10": mean_valid(recall[:, :, 0, 1]),
+        "AR100": mean_valid(recall[:, :, 0, 2]),
+        "AP_area": [mean_valid(precision[:, :, :, a, 2]) for a in range(A)],
+        "AR_area": [mean_valid(recall[:, :, a, 2]) for a in range(A)],
+        "category_ap": {str(c): mean_valid(precision[:, :, ki, 0, 2]) for ki, c in enumerate(cats)},
     }
 
     # Per target instance: bop19 valid GTs, detections assigned greedily by score (stable) to the

@@ -234,6 +234,13 @@ TEST_F(EvalMaskDataset, MatchesIndependentCocoEvalAndAp70) {
     EXPECT_NEAR(s.coco.ar[0], ref["AR1"].get<double>(), 1e-12);
     EXPECT_NEAR(s.coco.ar[1], ref["AR10"].get<double>(), 1e-12);
     EXPECT_NEAR(s.coco.ar[2], ref["AR100"].get<double>(), 1e-12);
+    ASSERT_EQ(s.coco.ap_by_area.size(), 4u);  // all, small, medium, large: every mask here is small
+    for (size_t a = 0; a < 4; ++a) {
+      EXPECT_NEAR(s.coco.ap_by_area[a], ref["AP_area"][a].get<double>(), 1e-12) << "area " << a;
+      EXPECT_NEAR(s.coco.ar_by_area[a], ref["AR_area"][a].get<double>(), 1e-12) << "area " << a;
+    }
+    EXPECT_EQ(s.coco.ap_by_area[0], s.coco.ap);
+    EXPECT_EQ(s.coco.ap_by_area[2], -1);  // no GT of 32^2 pixels or more
     for (const CocoCategoryScores& c : s.coco.categories)
       EXPECT_NEAR(c.ap, ref["category_ap"][std::to_string(c.category)].get<double>(), 1e-12) << c.category;
     EXPECT_EQ(s.coco.categories[3].ap, -1);   // obj 4: detections, no GT
@@ -251,6 +258,61 @@ TEST_F(EvalMaskDataset, MatchesIndependentCocoEvalAndAp70) {
   std::printf("reference: %s\n", ref.dump().c_str());
   EXPECT_GT(ref["AP"].get<double>(), 0.1);  // a case where matching matters, not all 0 or 1
   EXPECT_LT(ref["AP"].get<double>(), 0.9);
+}
+
+// Area ranges scaled to this small image (its masks have 16 to 169 pixels), so that GTs and
+// detections fall on both sides of each bound and on a bound itself: ignored GTs, matches to
+// them, and unmatched detections outside the range, against the same numpy COCOeval.
+TEST_F(EvalMaskDataset, AreaRangesMatchIndependentCocoEval) {
+  WriteResults(dir_ / "res.json", true);
+  const std::vector<std::pair<double, double>> ranges{{0, 1e10}, {0, 36}, {36, 100}, {100, 1e10}};
+  nlohmann::json in = ref_in_;
+  for (const auto& [lo, hi] : ranges) in["area_ranges"].push_back({lo, hi});
+  std::ofstream(dir_ / "ref_in.json") << in.dump();
+  const std::string cmd = "/usr/bin/python3 " + Q(testing::SourceDir() / "tests" / "coco_mask_reference.py") + " " +
+                          Q(dir_ / "ref_in.json") + " " + Q(dir_ / "res.json") + " " + Q(dir_ / "ref_out.json");
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const nlohmann::json ref = nlohmann::json::parse(std::ifstream(dir_ / "ref_out.json"));
+  CocoEvalParams params = DefaultCocoEvalParams();
+  params.area_ranges = ranges;
+  const MaskEvalInputs inputs = ReadMaskEvalInputs(Dataset(), "test", dir_ / "res.json", "", 1, SilentProgress());
+  long long on_bound = 0;
+  for (const MaskEvalImage& im : inputs.images)
+    for (const MaskEvalGt& g : im.gts) on_bound += g.area == 36 || g.area == 100;
+  EXPECT_GT(on_bound, 0);  // a GT on a bound: in both ranges
+  for (int threads : {1, 3}) {
+    const CocoMaskScores s = ScoreMaskEval(inputs, threads, params).coco;
+    for (size_t a = 0; a < ranges.size(); ++a) {
+      EXPECT_NEAR(s.ap_by_area[a], ref["AP_area"][a].get<double>(), 1e-12) << "area " << a;
+      EXPECT_NEAR(s.ar_by_area[a], ref["AR_area"][a].get<double>(), 1e-12) << "area " << a;
+      EXPECT_GT(s.ap_by_area[a], 0.01) << "area " << a;  // every range has GT and matches
+    }
+    EXPECT_NE(s.ap_by_area[1], s.ap_by_area[3]);
+  }
+  std::printf("reference by area: AP %s AR %s\n", ref["AP_area"].dump().c_str(), ref["AR_area"].dump().c_str());
+}
+
+// Scoring on several threads writes the same bytes as on one.
+TEST_F(EvalMaskDataset, OutputIsTheSameForAnyThreadCount) {
+  WriteResults(dir_ / "res.json", true);
+  std::string first_scores, first_instances;
+  for (int threads : {1, 2, 5}) {
+    EvalMaskOptions o;
+    o.dataset = Dataset();
+    o.pred = dir_ / "res.json";
+    o.output = dir_ / ("out_j" + std::to_string(threads));
+    o.threads = threads;
+    RunEvalMask(o, SilentProgress());
+    const std::string scores = ReadFileBytes(o.output / "scores.json");
+    const std::string instances = ReadFileBytes(o.output / "instances.csv");
+    if (threads == 1) {
+      first_scores = scores, first_instances = instances;
+      EXPECT_NE(scores.find("\"APs\""), std::string::npos);
+      continue;
+    }
+    EXPECT_EQ(scores, first_scores) << threads << " threads";
+    EXPECT_EQ(instances, first_instances) << threads << " threads";
+  }
 }
 
 // A split scene that no target names: its entries are skipped and counted, not refused.

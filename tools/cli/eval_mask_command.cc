@@ -61,6 +61,11 @@ void PrintTable(const EvalMaskReport& r) {
   }
   row("all", s.all_iou, c.ap, c.ap50, c.ap75, c.ar.empty() ? -1 : c.ar.back(), s.coco_gts, s.coco_dets);
   if (c.ar.size() == 3) std::printf("COCO AR1 %s, AR10 %s, AR100 %s (percent)\n", Pct(c.ar[0]).c_str(), Pct(c.ar[1]).c_str(), Pct(c.ar[2]).c_str());
+  if (c.ap_by_area.size() == 4 && c.ar_by_area.size() == 4)
+    std::printf("COCO by mask area (small <= 32^2 <= medium <= 96^2 <= large px, ends inclusive as pycocotools): APs %s, APm %s, APl %s, ARs %s, ARm %s, ARl %s "
+                "(percent; -: no GT in range)\n", Pct(c.ap_by_area[1]).c_str(), Pct(c.ap_by_area[2]).c_str(),
+                Pct(c.ap_by_area[3]).c_str(), Pct(c.ar_by_area[1]).c_str(), Pct(c.ar_by_area[2]).c_str(),
+                Pct(c.ar_by_area[3]).c_str());
 }
 
 int RunEvalMaskCommand(EvalMaskArgs& a) {
@@ -112,7 +117,7 @@ void AddEvalMaskCommand(CLI::App& eval, int& exit_code) {
   cmd->add_option("--pred", a->pred_arg, "PNG folder or COCO RLE results JSON")->required();
   cmd->add_option("--targets", a->targets_arg, "targets JSON (default DATASET/test_targets_bop19.json when present)");
   cmd->add_option("-o,--output", a->output_arg, "folder for scores.json, instances.csv, pr_curve_iou*.png")->required();
-  cmd->add_option("-j,--threads", a->threads, "worker threads for reading masks (default: all cores)")
+  cmd->add_option("-j,--threads", a->threads, "worker threads for reading and scoring masks; the output is the same for any count (default: all cores)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--overwrite", a->overwrite, "replace output files gtforge wrote");
   cmd->add_flag("-q,--quiet", a->quiet, "no progress output");

@@ -8,6 +8,7 @@
 #include "formats/atomic_file.h"
 #include "formats/output_folder.h"
 #include "formats/pr_curve_png.h"
+#include "libdata/parallel.h"
 
 namespace gtforge {
 
@@ -39,58 +40,76 @@ std::vector<int> PredictionOfGts(const MaskEvalImage& im, const std::vector<int>
 
 }  // namespace
 
-MaskEvalScores ScoreMaskEval(const MaskEvalInputs& in) {
+namespace {
+
+// One image's COCOeval cells (one per object with GT or detections) and target instances.
+struct ImageScores {
+  std::vector<CocoEvalCell> cells;
+  std::vector<MaskInstanceScore> instances;  // by gt_id
+};
+
+ImageScores ScoreImage(const MaskEvalImage& im, int image_index, bool png) {
+  ImageScores out;
+  std::map<int, std::pair<std::vector<int>, std::vector<int>>> by_obj;  // obj -> (gts, dets)
+  for (size_t g = 0; g < im.gts.size(); ++g) by_obj[im.gts[g].obj_id].first.push_back(static_cast<int>(g));
+  for (size_t d = 0; d < im.dets.size(); ++d) by_obj[im.dets[d].obj_id].second.push_back(static_cast<int>(d));
+  for (const auto& [obj, members] : by_obj) {
+    const auto& [gts, dets] = members;
+    CocoEvalCell cell;
+    cell.image = image_index;
+    cell.category = obj;
+    for (int g : gts)
+      if (im.gts[g].area >= 1) cell.gts.push_back({&im.gts[g].mask, im.gts[g].area});  // bop_toolkit skips empty GT
+    for (int d : dets) {
+      cell.dts.push_back({&im.dets[d].mask, im.dets[d].area});
+      cell.dt_scores.push_back(im.dets[d].score);
+    }
+    out.cells.push_back(std::move(cell));
+
+    const std::vector<int> pred = PredictionOfGts(im, gts, dets, png);
+    for (size_t k = 0; k < gts.size(); ++k) {
+      const MaskEvalGt& g = im.gts[gts[k]];
+      if (!g.target) continue;
+      MaskInstanceScore r;
+      r.scene_id = im.scene_id;
+      r.im_id = im.im_id;
+      r.gt_id = g.gt_id;
+      r.obj_id = g.obj_id;
+      r.visib_fract = g.visib_fract;
+      r.gt_pixels = g.area;
+      if (pred[k] >= 0) {
+        const MaskEvalDetection& d = im.dets[pred[k]];
+        r.pred_pixels = d.area;
+        r.intersection = RleIntersection(g.mask, d.mask);
+        r.iou = RleIou(g.mask, g.area, d.mask, d.area);
+        r.det = d.source;
+        r.score = d.score;
+      }
+      out.instances.push_back(r);
+    }
+  }
+  std::sort(out.instances.begin(), out.instances.end(),
+            [](const MaskInstanceScore& a, const MaskInstanceScore& b) { return a.gt_id < b.gt_id; });
+  return out;
+}
+
+}  // namespace
+
+MaskEvalScores ScoreMaskEval(const MaskEvalInputs& in, int threads, const CocoEvalParams& params) {
+  std::vector<ImageScores> images(in.images.size());
+  ParallelFor(static_cast<int>(in.images.size()), threads,
+              [&](int i) { images[i] = ScoreImage(in.images[i], i, in.pred_format == "png"); });
   MaskEvalScores s;
   std::vector<CocoEvalCell> cells;
   std::map<int, std::vector<double>> object_ious;
   std::vector<double> all_ious;
-  const bool png = in.pred_format == "png";
-  for (size_t i = 0; i < in.images.size(); ++i) {
-    const MaskEvalImage& im = in.images[i];
-    std::map<int, std::pair<std::vector<int>, std::vector<int>>> by_obj;  // obj -> (gts, dets)
-    for (size_t g = 0; g < im.gts.size(); ++g) by_obj[im.gts[g].obj_id].first.push_back(static_cast<int>(g));
-    for (size_t d = 0; d < im.dets.size(); ++d) by_obj[im.dets[d].obj_id].second.push_back(static_cast<int>(d));
-    std::vector<MaskInstanceScore> image_instances;
-    for (const auto& [obj, members] : by_obj) {
-      const auto& [gts, dets] = members;
-      CocoEvalCell cell;
-      cell.image = static_cast<int>(i);
-      cell.category = obj;
-      for (int g : gts)
-        if (im.gts[g].area >= 1) cell.gts.push_back({&im.gts[g].mask, im.gts[g].area});  // bop_toolkit skips empty GT
-      for (int d : dets) {
-        cell.dts.push_back({&im.dets[d].mask, im.dets[d].area});
-        cell.dt_scores.push_back(im.dets[d].score);
-      }
-      s.coco_gts += static_cast<long long>(cell.gts.size());
-      s.coco_dets += static_cast<long long>(cell.dts.size());
-      cells.push_back(std::move(cell));
-
-      const std::vector<int> pred = PredictionOfGts(im, gts, dets, png);
-      for (size_t k = 0; k < gts.size(); ++k) {
-        const MaskEvalGt& g = im.gts[gts[k]];
-        if (!g.target) continue;
-        MaskInstanceScore r;
-        r.scene_id = im.scene_id;
-        r.im_id = im.im_id;
-        r.gt_id = g.gt_id;
-        r.obj_id = g.obj_id;
-        r.visib_fract = g.visib_fract;
-        r.gt_pixels = g.area;
-        if (pred[k] >= 0) {
-          const MaskEvalDetection& d = im.dets[pred[k]];
-          r.pred_pixels = d.area;
-          r.intersection = RleIntersection(g.mask, d.mask);
-          r.iou = RleIou(g.mask, g.area, d.mask, d.area);
-          r.det = d.source;
-          r.score = d.score;
-        }
-        image_instances.push_back(r);
-      }
+  for (ImageScores& im : images) {  // merged in image order: the same for any thread count
+    for (CocoEvalCell& c : im.cells) {
+      s.coco_gts += static_cast<long long>(c.gts.size());
+      s.coco_dets += static_cast<long long>(c.dts.size());
+      cells.push_back(std::move(c));
     }
-    std::sort(image_instances.begin(), image_instances.end(),
-              [](const MaskInstanceScore& a, const MaskInstanceScore& b) { return a.gt_id < b.gt_id; });
-    for (const MaskInstanceScore& r : image_instances) {
+    for (const MaskInstanceScore& r : im.instances) {
       object_ious[r.obj_id].push_back(r.iou);
       all_ious.push_back(r.iou);
       s.instances.push_back(r);
@@ -98,7 +117,7 @@ MaskEvalScores ScoreMaskEval(const MaskEvalInputs& in) {
   }
   for (const auto& [obj, ious] : object_ious) s.object_iou[obj] = SummarizeIous(ious);
   s.all_iou = SummarizeIous(all_ious);
-  s.coco = EvaluateCocoMasks(cells, in.obj_ids);
+  s.coco = EvaluateCocoMasks(cells, in.obj_ids, params, threads);
   return s;
 }
 
@@ -108,7 +127,7 @@ EvalMaskReport RunEvalMask(const EvalMaskOptions& o, ProgressReporter& progress)
   EvalMaskReport r;
   r.inputs = ReadMaskEvalInputs(o.dataset, o.split, o.pred, o.targets, o.threads, progress);
   const auto start = std::chrono::steady_clock::now();
-  r.scores = ScoreMaskEval(r.inputs);
+  r.scores = ScoreMaskEval(r.inputs, o.threads);
   r.score_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   WriteFileAtomic(staged.path("scores.json"), MaskScoresJson(r, o));

@@ -1,6 +1,6 @@
 // `gtforge eval mask`: predicted instance masks of a BOP split against its mask_visib
 // (docs/eval_mask.md): per-instance IoU of the target instances with their statistics and the
-// seed 002 / clean-pvnet AP70, and COCO mask AP@[.5:.95], AP50, AP75, AR1/10/100 exactly as
+// seed 002 / clean-pvnet AP70, and COCO mask AP@[.5:.95], AP50, AP75, APs/m/l, AR1/10/100, ARs/m/l exactly as
 // pycocotools' COCOeval (libdata/coco_mask_eval.h) on what bop_toolkit's eval_bop22_coco.py
 // matches: every GT with a non-empty mask_visib in the target images, every object of
 // models_info.json a category. Written as scores.json, instances.csv and PR-curve PNGs through
@@ -47,8 +47,10 @@ struct MaskEvalScores {
   long long coco_gts = 0, coco_dets = 0;     // what COCOeval matched
 };
 
-// The scores of read inputs (no I/O): the bench and the pipeline call this.
-MaskEvalScores ScoreMaskEval(const MaskEvalInputs& inputs);
+// The scores of read inputs (no I/O): the bench and the pipeline call this. Images and COCOeval
+// cells are scored on `threads` threads; the result does not depend on their number.
+MaskEvalScores ScoreMaskEval(const MaskEvalInputs& inputs, int threads = 1,
+                             const CocoEvalParams& params = DefaultCocoEvalParams());
 
 struct EvalMaskReport {
   MaskEvalInputs inputs;  // counts, formats, images (masks kept)

@@ -51,6 +51,9 @@ std::string MaskScoresJson(const EvalMaskReport& r, const EvalMaskOptions& o) {
   coco["AP75"] = Coco(s.coco.ap75);
   const char* ar_names[] = {"AR1", "AR10", "AR100"};
   for (size_t m = 0; m < s.coco.ar.size() && m < 3; ++m) coco[ar_names[m]] = Coco(s.coco.ar[m]);
+  const char* area_names[] = {"", "s", "m", "l"};  // pycocotools' small, medium, large (null: no GT in range)
+  for (size_t a = 1; a < s.coco.ap_by_area.size() && a < 4; ++a) coco[std::string("AP") + area_names[a]] = Coco(s.coco.ap_by_area[a]);
+  for (size_t a = 1; a < s.coco.ar_by_area.size() && a < 4; ++a) coco[std::string("AR") + area_names[a]] = Coco(s.coco.ar_by_area[a]);
   j["coco"] = coco;
   nlohmann::ordered_json objects = nlohmann::ordered_json::object();
   for (const CocoCategoryScores& k : s.coco.categories) {
