@@ -7,6 +7,7 @@
 #include <random>
 
 #include "libdata/mask_rle.h"
+#include "libdata/parallel.h"
 #include "tools/bench/bench_timing.h"
 #include "tools/bench/benches.h"
 #include "tools/pipelines/eval_mask.h"
@@ -17,6 +18,7 @@ namespace {
 
 struct EvalMaskBenchArgs {
   int images = 200, width = 640, height = 480, gts = 8, dets = 20, repeats = 5;
+  int threads = DefaultThreadCount();
 };
 
 // Random elliptic objects (later ones occlude earlier ones), detections = shifted GTs and false
@@ -119,7 +121,7 @@ int BenchEvalMask(const EvalMaskBenchArgs& a) {
       for (const MaskEvalGt& g : im.gts) pairs += d.obj_id == g.obj_id;
   std::printf("eval mask: %d images %dx%d, %d GT + %d detections each, 4 objects, %lld same-object pairs; medians of %d\n",
               a.images, a.width, a.height, a.gts, a.dets, pairs, a.repeats);
-  std::printf("(one thread; compare the ratios, measured in the same run)\n");
+  std::printf("(one thread unless said; compare the ratios, measured in the same run)\n");
   double sink = 0;
   std::vector<double> rle_t, naive_t, score_t;
   for (int r = 0; r < a.repeats; ++r) {
@@ -137,6 +139,11 @@ int BenchEvalMask(const EvalMaskBenchArgs& a) {
   std::printf("  whole scoring (per-instance IoU + AP70 + COCOeval AP/AR): %.1f images/s (%.3f s; it computes each "
               "pair's IoU twice, %.3f s of per-pixel loops for the same pairs once)\n",
               a.images / score_s, score_s, naive_s);
+  if (a.threads > 1) {
+    const double score_j = MedianSeconds(a.repeats, [&] { sink += ScoreMaskEval(in, a.threads).coco.ap; });
+    std::printf("  whole scoring on %d threads: %.1f images/s (%.3f s, %.2fx of 1 thread; same output)\n", a.threads,
+                a.images / score_j, score_j, score_s / score_j);
+  }
   std::vector<uint8_t> bits = RleToRowMajor(in.images[0].gts[0].mask);
   const int n = 200;
   const double enc_s = MedianSeconds(a.repeats, [&] {
@@ -159,6 +166,8 @@ void AddEvalMaskBench(CLI::App& bench, int& exit_code) {
   cmd->add_option("--gts", a->gts, "GT instances per image (default 8)")->check(CLI::Range(1, 100));
   cmd->add_option("--dets", a->dets, "detections per image (default 20)")->check(CLI::Range(1, 1000));
   cmd->add_option("--repeats", a->repeats, "timed repeats; medians (default 5)")->check(CLI::PositiveNumber);
+  cmd->add_option("-j,--threads", a->threads, "threads of the threaded scoring run (default: all cores)")
+      ->check(CLI::PositiveNumber);
   cmd->callback([a, &exit_code] { exit_code = BenchEvalMask(*a); });
 }
 
