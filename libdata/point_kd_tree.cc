@@ -26,6 +26,15 @@ double BoxSquaredDistance(const Eigen::Vector3d& q, const Eigen::Vector3d& lo, c
   return (dx * dx + dy * dy) + dz * dz;
 }
 
+// The same for the boxes [alo, ahi] and [blo, bhi]: never above the computed SquaredDistance of
+// a point of one to a point of the other.
+double BoxBoxSquaredDistance(const Eigen::Vector3d& alo, const Eigen::Vector3d& ahi, const Eigen::Vector3d& blo,
+                             const Eigen::Vector3d& bhi) {
+  auto gap = [&](int k) { return alo[k] > bhi[k] ? alo[k] - bhi[k] : blo[k] > ahi[k] ? blo[k] - ahi[k] : 0.0; };
+  const double dx = gap(0), dy = gap(1), dz = gap(2);
+  return (dx * dx + dy * dy) + dz * dz;
+}
+
 }  // namespace
 
 PointKdTree::PointKdTree(std::vector<Eigen::Vector3d> points) : points_(std::move(points)) {
@@ -84,6 +93,50 @@ void PointKdTree::Search(int id, const Eigen::Vector3d& q, double& best_sq, int&
   const double d_near = left_first ? dl : dr, d_far = left_first ? dr : dl;
   if (d_near < best_sq) Search(left_first ? n.left : n.right, q, best_sq, best);
   if (d_far < best_sq) Search(left_first ? n.right : n.left, q, best_sq, best);
+}
+
+void PointKdTree::SearchBatch(int id, const Eigen::Vector3d* q, int m, const Eigen::Vector3d& lo,
+                              const Eigen::Vector3d& hi, double* best_sq, double& worst) const {
+  const Node& n = nodes_[id];
+  if (n.left < 0) {
+    worst = 0;
+    for (int i = 0; i < m; ++i) {
+      if (BoxSquaredDistance(q[i], n.lo, n.hi) < best_sq[i])
+        for (int j = n.begin; j < n.end; ++j) best_sq[i] = std::min(best_sq[i], SquaredDistance(points_[j], q[i]));
+      worst = std::max(worst, best_sq[i]);
+    }
+    return;
+  }
+  const Node& l = nodes_[n.left];
+  const Node& r = nodes_[n.right];
+  const double dl = BoxBoxSquaredDistance(lo, hi, l.lo, l.hi), dr = BoxBoxSquaredDistance(lo, hi, r.lo, r.hi);
+  const bool left_first = dl <= dr;
+  const double d_near = left_first ? dl : dr, d_far = left_first ? dr : dl;
+  if (d_near < worst) SearchBatch(left_first ? n.left : n.right, q, m, lo, hi, best_sq, worst);
+  if (d_far < worst) SearchBatch(left_first ? n.right : n.left, q, m, lo, hi, best_sq, worst);
+}
+
+std::vector<double> PointKdTree::NearestDistancesNearOwnPoints(const std::vector<Eigen::Vector3d>& queries) const {
+  if (queries.size() != points_.size())
+    throw std::invalid_argument("PointKdTree::NearestDistancesNearOwnPoints: one query per point expected");
+  std::vector<double> out(points_.size());
+  double best_sq[kLeafSize];
+  for (const Node& leaf : nodes_) {
+    if (leaf.left >= 0) continue;
+    const int m = leaf.end - leaf.begin;
+    const Eigen::Vector3d* q = &queries[leaf.begin];
+    Eigen::Vector3d lo = q[0], hi = q[0];
+    double worst = 0;
+    for (int i = 0; i < m; ++i) {
+      lo = lo.cwiseMin(q[i]);
+      hi = hi.cwiseMax(q[i]);
+      best_sq[i] = SquaredDistance(points_[leaf.begin + i], q[i]);
+      worst = std::max(worst, best_sq[i]);
+    }
+    if (BoxBoxSquaredDistance(lo, hi, nodes_[0].lo, nodes_[0].hi) < worst) SearchBatch(0, q, m, lo, hi, best_sq, worst);
+    for (int i = 0; i < m; ++i) out[leaf.begin + i] = std::sqrt(best_sq[i]);
+  }
+  return out;
 }
 
 double PointKdTree::NearestDistance(const Eigen::Vector3d& q, int* hint) const {

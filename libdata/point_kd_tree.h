@@ -17,6 +17,12 @@ class PointKdTree {
   // Euclidean distance from `q` to the nearest point; exact whatever the hint. `hint`, when
   // given: in, an index into points() to start from (or -1); out, the index of a nearest point.
   double NearestDistance(const Eigen::Vector3d& q, int* hint = nullptr) const;
+  // The nearest distance of every queries[k], k in points() order, for queries that lie near
+  // their own point (queries[k] = T points()[k] for a rigid T close to the identity, as ADD-S
+  // asks): exact for any queries. One tree walk per leaf's batch of queries: a node is skipped
+  // when the batch's box is no nearer than the worst best distance of the batch, a leaf for a
+  // query when its box is no nearer than that query's best; each starts from its own point.
+  std::vector<double> NearestDistancesNearOwnPoints(const std::vector<Eigen::Vector3d>& queries) const;
   size_t size() const { return points_.size(); }
   // The points in the tree's storage order (spatially coherent), and each one's input index.
   const std::vector<Eigen::Vector3d>& points() const { return points_; }
@@ -30,6 +36,8 @@ class PointKdTree {
   };
   int Build(int begin, int end);
   void Search(int node, const Eigen::Vector3d& q, double& best_sq, int& best) const;
+  void SearchBatch(int node, const Eigen::Vector3d* q, int m, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                   double* best_sq, double& worst) const;
 
   std::vector<Eigen::Vector3d> points_;
   std::vector<int> input_index_;

@@ -52,14 +52,15 @@ double AddError(const Rigid3& est, const Rigid3& gt, const PosePoints& model) {
 double AdiError(const Rigid3& est, const Rigid3& gt, const PosePoints& model) {
   // The nearest estimate-posed point to gt x is est y for the model point y nearest to
   // est^-1 gt x (rigid maps keep distances), so one tree over the model serves every pose.
-  // Queried in the tree's (spatially coherent) order, each starting from the previous one's
-  // nearest point; summed in the model's order.
+  // Queried in the tree's order, batched per leaf; summed in the model's order.
   const Rigid3 est_model_from_gt_model = Inverse(est) * gt;
   const std::vector<Eigen::Vector3d>& pts = model.tree.points();
+  std::vector<Eigen::Vector3d> queries(pts.size());
+  for (size_t k = 0; k < pts.size(); ++k) queries[k] = est_model_from_gt_model * pts[k];
+  const std::vector<double> tree_order = model.tree.NearestDistancesNearOwnPoints(queries);
   const std::vector<int>& index = model.tree.input_index();
   std::vector<double> dist(pts.size());
-  int hint = 0;
-  for (size_t k = 0; k < pts.size(); ++k) dist[index[k]] = model.tree.NearestDistance(est_model_from_gt_model * pts[k], &hint);
+  for (size_t k = 0; k < pts.size(); ++k) dist[index[k]] = tree_order[k];
   double sum = 0;
   for (double d : dist) sum += d;
   return sum / model.points.size();

@@ -162,6 +162,11 @@ def main():
           "its whole error pass, all types with renders)".format(n / math_total, whole[1], whole.get(j, float("nan")),
                                                                  whole[1] * math_total / n,
                                                                  whole.get(j, float("nan")) * math_total / n))
+    bop19_math = sum(bop[t][2] for t in ("vsd", "mssd", "mspd"))
+    bop19_g = [sum(n / rates[name][k] for name in ("VSD (2 renders + counts)", "MSSD", "MSPD")) for k in (0, 1)]
+    print("bop19  {:12.1f} {:12.1f} {:12.1f} {:8.1f} {:8.1f}   (vsd, mssd, mspd, what AR needs: bop_toolkit's math; "
+          "gtforge's per-type times, VSD with its renders)".format(n / bop19_math, n / bop19_g[0], n / bop19_g[1],
+                                                                   bop19_math / bop19_g[0], bop19_math / bop19_g[1]))
     script_total = sum(v[3] for v in bop.values())
     print("\nincluding start-up and output: bop_toolkit's 5 eval_calc_errors.py runs {:.2f} s ({:.1f} est/s; its VSD "
           "run includes {:.2f} s of gtforge renders)".format(script_total, n / script_total, bop["vsd"][4]))

@@ -145,6 +145,23 @@ TEST(PointKdTree, ExactFromAnyHint) {
     EXPECT_EQ((d.x() * d.x() + d.y() * d.y()) + d.z() * d.z(), best) << "query " << k;
     EXPECT_EQ(tree.NearestDistance(q), std::sqrt(best)) << "query " << k;
   }
+  // The batched queries of moved points: a small, a large and a far-away rigid motion.
+  for (int k = 0; k < 3; ++k) {
+    const Rigid3 t(Eigen::AngleAxisd(0.05 + 0.7 * k, Vector3d(1, 2, k).normalized()).toRotationMatrix(),
+                   Vector3d(0.004, -0.01, 0.002) * (1 + 40 * k * k));
+    std::vector<Vector3d> queries;
+    for (const Vector3d& p : tree.points()) queries.push_back(t * p);
+    const std::vector<double> got = tree.NearestDistancesNearOwnPoints(queries);
+    ASSERT_EQ(got.size(), queries.size());
+    for (size_t i = 0; i < queries.size(); i += 7) {
+      double best = INFINITY;
+      for (const Vector3d& p : pts) {
+        const Vector3d d = p - queries[i];
+        best = std::min(best, (d.x() * d.x() + d.y() * d.y()) + d.z() * d.z());
+      }
+      ASSERT_EQ(got[i], std::sqrt(best)) << "motion " << k << " query " << i;
+    }
+  }
 }
 
 // bop_toolkit's formulas written again in numpy (get_symmetry_transformations with
