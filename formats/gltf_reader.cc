@@ -240,7 +240,10 @@ class GltfReader {
                           std::to_string(tex_coord) + "; ignored");
       return false;
     };
-    if (base_tex) part.texture = Texture(base_tex->index, factor, &part.texture_key);
+    if (base_tex) {
+      part.texture = Texture(base_tex->index, factor, &part.texture_key);
+      part.texture_factor = factor;
+    }
     if (mr_tex && same_set(mr_tex->texCoord, "metallicRoughnessTexture"))
       part.metallic_roughness_texture = Texture(mr_tex->index, Eigen::Vector3f::Ones(), &part.metallic_roughness_key);
     if (normal_tex && same_set(normal_tex->texCoord, "normalTexture")) {

@@ -86,6 +86,7 @@ TriangleMesh MergeParts(const std::vector<MeshPart>& parts, std::vector<std::str
   for (const MeshPart& p : parts) {
     if (p.faces.empty()) continue;
     if (!p.colors.empty()) any_colors = true;
+    if (!p.colors.empty() && p.colors_srgb) mesh.vertex_colors_srgb = true;
     if (p.has_material) {
       if (!with_material) with_material = &p;
       else if (p.diffuse != with_material->diffuse) diffuse_differs = true;
@@ -94,7 +95,10 @@ TriangleMesh MergeParts(const std::vector<MeshPart>& parts, std::vector<std::str
   const bool textured_mesh = textured != nullptr;
   const bool mapped_mesh = textured_mesh || mr || normal;  // keeps uvs
   const bool colored = any_colors || (!textured_mesh && diffuse_differs);
-  if (textured_mesh) mesh.texture = *textured->texture;
+  if (textured_mesh) {
+    mesh.texture = *textured->texture;
+    mesh.texture_factor = textured->texture_factor;
+  }
   if (mr) mesh.metallic_roughness_texture = *mr->metallic_roughness_texture;
   if (normal) {
     mesh.normal_texture = *normal->normal_texture;

@@ -9,7 +9,10 @@
 //   diffuse colours differ, the per-part diffuse colours become vertex colours.
 // - texture: the mesh keeps the texture of the first textured part. Parts using another
 //   texture keep their uvs (sampled from the kept texture: wrong colours, a warning says so);
-//   untextured parts of a textured mesh get uv (0, 0) and a warning.
+//   untextured parts of a textured mesh get uv (0, 0) and a warning. texture_factor: the
+//   glTF baseColorFactor multiplied into its bytes (1 elsewhere).
+// - colour spaces (mode `path` decodes them; TriangleMesh): textures are sRGB-encoded; vertex
+//   colours are sRGB-encoded when read from PLY (vertex_colors_srgb), linear otherwise.
 // - base_color: the diffuse colour of the first part that has a material (glTF:
 //   baseColorFactor, which is also multiplied into the texture and COLOR_0; assimp: the
 //   material's base or diffuse colour; assimp's generated "DefaultMaterial" is ignored).

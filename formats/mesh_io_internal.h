@@ -15,9 +15,11 @@ struct MeshPart {
   std::vector<Eigen::Vector3f> vertices;
   std::vector<Eigen::Vector3i> faces;
   std::vector<Eigen::Vector3f> colors;        // empty or one per vertex, [0, 1]
+  bool colors_srgb = false;                   // colours sRGB-encoded (PLY), else linear
   std::vector<Eigen::Vector2f> uvs;           // empty or one per vertex, v = 0 at the top
   std::shared_ptr<const Image8> texture;      // null when the part has none
   std::string texture_key;                    // identifies the texture among parts
+  Eigen::Vector3f texture_factor{1, 1, 1};    // linear factor multiplied into the texture bytes
   Eigen::Vector3f diffuse{0.7f, 0.7f, 0.7f};  // material colour
   bool has_material = false;
   float roughness = 0.5f, metallic = 0.0f, specular = 0.5f;  // metallic-roughness factors

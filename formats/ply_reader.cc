@@ -313,6 +313,7 @@ std::vector<MeshPart> ReadPlyParts(const std::filesystem::path& path, std::vecto
     for (const auto& c : {r, g, b})
       for (double val : v->scalars.at(c)) peak = std::max(peak, val);
     const float s = peak > 1.0 ? 1.f / 255.f : 1.f;  // uchar colours, or floats in [0, 1]
+    part.colors_srgb = true;  // display colours (Blender's importer: a byte colour layer, sRGB)
     for (size_t i = 0; i < v->count; ++i)
       part.colors.emplace_back(s * float(v->scalars.at(r)[i]), s * float(v->scalars.at(g)[i]), s * float(v->scalars.at(b)[i]));
   }

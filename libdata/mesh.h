@@ -18,6 +18,12 @@ struct TriangleMesh {
   std::vector<Eigen::Vector3f> vertex_colors;    // empty or one per vertex, RGB in [0, 1]
   std::vector<Eigen::Vector2f> uvs;              // empty or one per vertex; v = 0 at the image top
   Image8 texture;                                // RGB texture sampled by `uvs`; empty if none
+  // Colour spaces, read by render mode `path` only (docs/scene_spec.md, "Colour spaces"):
+  // texture bytes are sRGB-encoded with texture_factor (linear; glTF's baseColorFactor) already
+  // multiplied into them; vertex_colors are sRGB-encoded where vertex_colors_srgb (PLY), else
+  // linear (glTF COLOR_0, material colours).
+  Eigen::Vector3f texture_factor{1, 1, 1};
+  bool vertex_colors_srgb = false;
   Eigen::Vector3f base_color{0.7f, 0.7f, 0.7f};  // diffuse colour when there is no other
   // Metallic-roughness material (glTF 2.0 factors, OBJ/MTL Ns and Ks), used by the path tracer.
   float roughness = 0.5f;  // perceptual roughness in [0, 1] (GGX alpha = roughness^2)

@@ -28,6 +28,7 @@ struct Tracer {
   const std::vector<InstanceMaterial>& materials;
   LightSet lights;
   float exposure_scale;
+  std::vector<LinearAlbedo> albedos;  // per mesh: texture / vertex-colour bytes to linear
 
   PbrMaterial MaterialAt(const RayHit& hit, const SurfacePoint& p) const {
     const InstanceMaterial& m = materials[hit.instance];
@@ -67,7 +68,7 @@ struct Tracer {
         sink += beta.cwiseProduct(le) * w;
         break;
       }
-      SurfacePoint p = Interpolate(scene.impl(), hit, o, d);
+      SurfacePoint p = Interpolate(scene.impl(), hit, o, d, &albedos);
       ApplyPbrMaps(scene.impl(), hit, &p);
       const PbrBsdf bsdf(MaterialAt(hit, p));
       if (first && depth == 0) {
@@ -172,7 +173,7 @@ PathTraceResult PathTraceFrame(const RayScene& scene, const PinholeCamera& camer
     throw std::invalid_argument("path tracer: " + std::to_string(mesh_materials.size()) + " materials for " +
                                 std::to_string(scene.instances().size()) + " instances");
   const Tracer tracer{scene, opt, mesh_materials, LightSet(opt.lights, opt.environment),
-                      std::exp2(opt.exposure)};
+                      std::exp2(opt.exposure), LinearAlbedos(scene.impl())};
   const int W = camera.width, H = camera.height;
   PathTraceResult out;
   out.radiance = ImageF(W, H, 3, 0.f);

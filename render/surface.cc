@@ -5,7 +5,11 @@
 
 namespace gtforge {
 
-Eigen::Vector3f SampleBilinear(const Image8& img, float x, float y) {
+namespace {
+
+// Bilinear filter of texel(x, y, k) at pixel coordinates (x, y), clamped.
+template <typename Texel>
+Eigen::Vector3f Bilinear(const Image8& img, float x, float y, Texel&& texel) {
   x = std::clamp(x, 0.f, float(img.width - 1));
   y = std::clamp(y, 0.f, float(img.height - 1));
   const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
@@ -13,19 +17,62 @@ Eigen::Vector3f SampleBilinear(const Image8& img, float x, float y) {
   const float fx = x - x0, fy = y - y0;
   Eigen::Vector3f c;
   for (int k = 0; k < 3; ++k) {
-    const float top = img.at(x0, y0, k) * (1 - fx) + img.at(x1, y0, k) * fx;
-    const float bottom = img.at(x0, y1, k) * (1 - fx) + img.at(x1, y1, k) * fx;
-    c[k] = (top * (1 - fy) + bottom * fy) / 255.f;
+    const float top = texel(x0, y0, k) * (1 - fx) + texel(x1, y0, k) * fx;
+    const float bottom = texel(x0, y1, k) * (1 - fx) + texel(x1, y1, k) * fx;
+    c[k] = top * (1 - fy) + bottom * fy;
   }
   return c;
 }
 
+float SrgbEotf(double c) { return static_cast<float>(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4)); }
+
+const std::array<float, 256>& SrgbByteTable() {
+  static const std::array<float, 256> table = [] {
+    std::array<float, 256> t{};
+    for (int b = 0; b < 256; ++b) t[b] = SrgbEotf(b / 255.0);
+    return t;
+  }();
+  return table;
+}
+
+}  // namespace
+
+Eigen::Vector3f SampleBilinear(const Image8& img, float x, float y) {
+  return Bilinear(img, x, y, [&](int px, int py, int k) { return float(img.at(px, py, k)); }) / 255.f;
+}
+
+float SrgbDecode(float c) {
+  c = std::clamp(c, 0.0f, 1.0f);
+  const float scaled = c * 255.f;
+  const int b = static_cast<int>(std::lround(scaled));
+  if (std::abs(scaled - b) < 1e-3f) return SrgbByteTable()[b];  // byte values (8-bit sources)
+  return SrgbEotf(c);
+}
+
+LinearAlbedo::LinearAlbedo(const TriangleMesh& mesh) : srgb_vertex_colors(mesh.vertex_colors_srgb) {
+  for (int k = 0; k < 3; ++k) {
+    const float f = mesh.texture_factor[k];
+    for (int b = 0; b < 256; ++b)
+      texel[k][b] = f == 1.f ? SrgbByteTable()[b] : f > 0 ? f * SrgbDecode(std::min(1.f, b / (255.f * f))) : 0.f;
+  }
+}
+
+std::vector<LinearAlbedo> LinearAlbedos(const RayScene::Impl& s) {
+  std::vector<LinearAlbedo> out;
+  for (const TriangleMesh& m : s.library->meshes) out.emplace_back(m);
+  return out;
+}
+
 namespace {
 
-// Bilinear texel at uv (repeat), texel centres at (i + 0.5) / size.
-Eigen::Vector3f SampleAtUv(const Image8& img, Eigen::Vector2f uv) {
+// Bilinear texel at uv (repeat), texel centres at (i + 0.5) / size; bytes / 255, or decoded
+// through `table` (LinearAlbedo::texel) before filtering.
+Eigen::Vector3f SampleAtUv(const Image8& img, Eigen::Vector2f uv,
+                           const std::array<std::array<float, 256>, 3>* table = nullptr) {
   uv = uv.array() - uv.array().floor();
-  return SampleBilinear(img, uv.x() * img.width - 0.5f, uv.y() * img.height - 0.5f);
+  const float x = uv.x() * img.width - 0.5f, y = uv.y() * img.height - 0.5f;
+  if (!table) return SampleBilinear(img, x, y);
+  return Bilinear(img, x, y, [&](int px, int py, int k) { return (*table)[k][img.at(px, py, k)]; });
 }
 
 Eigen::Vector2f InterpolateUv(const TriangleMesh& mesh, const Eigen::Vector3i& f, const RayHit& hit) {
@@ -35,7 +82,7 @@ Eigen::Vector2f InterpolateUv(const TriangleMesh& mesh, const Eigen::Vector3i& f
 }  // namespace
 
 SurfacePoint Interpolate(const RayScene::Impl& s, const RayHit& hit, const Eigen::Vector3f& origin,
-                         const Eigen::Vector3f& dir) {
+                         const Eigen::Vector3f& dir, const std::vector<LinearAlbedo>* linear) {
   const MeshInstance& inst = s.instances[hit.instance];
   const TriangleMesh& mesh = s.library->meshes[inst.mesh];
   const auto& vn = s.library->normals[inst.mesh];
@@ -52,11 +99,16 @@ SurfacePoint Interpolate(const RayScene::Impl& s, const RayHit& hit, const Eigen
   if (ns.dot(ng) < 0 || !ns.allFinite()) ns = ng;
   p.geometric_normal = ng;
   p.shading_normal = ns;
+  const LinearAlbedo* decode = linear ? &(*linear)[inst.mesh] : nullptr;
   if (!mesh.uvs.empty() && !mesh.texture.empty()) {
-    p.albedo = SampleAtUv(mesh.texture, InterpolateUv(mesh, f, hit));
+    p.albedo = SampleAtUv(mesh.texture, InterpolateUv(mesh, f, hit), decode ? &decode->texel : nullptr);
   } else if (!mesh.vertex_colors.empty()) {
-    p.albedo = w0 * mesh.vertex_colors[f[0]] + w1 * mesh.vertex_colors[f[1]] +
-               w2 * mesh.vertex_colors[f[2]];
+    auto colour = [&](int v) -> Eigen::Vector3f {
+      const Eigen::Vector3f& c = mesh.vertex_colors[v];
+      if (!decode || !decode->srgb_vertex_colors) return c;
+      return {SrgbDecode(c[0]), SrgbDecode(c[1]), SrgbDecode(c[2])};
+    };
+    p.albedo = w0 * colour(f[0]) + w1 * colour(f[1]) + w2 * colour(f[2]);
   } else {
     p.albedo = mesh.base_color;
   }

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
+#include <vector>
 
 #include "libdata/image.h"
 #include "render/ray_scene_impl.h"
@@ -19,8 +21,27 @@ struct SurfacePoint {
   float roughness_scale = 1, metallic_scale = 1;
 };
 
+// How one mesh's albedo bytes become linear reflectance in mode `path` (TriangleMesh's colour
+// spaces): a texture byte b of channel k -> texture_factor_k x EOTF(b / (255 texture_factor_k))
+// (the factor taken back out of the bytes, the sRGB EOTF, the factor put back in linear); vertex
+// colours through the sRGB EOTF where vertex_colors_srgb, else as stored.
+struct LinearAlbedo {
+  explicit LinearAlbedo(const TriangleMesh& mesh);
+  std::array<std::array<float, 256>, 3> texel;
+  bool srgb_vertex_colors;
+};
+// One per mesh of the scene's library.
+std::vector<LinearAlbedo> LinearAlbedos(const RayScene::Impl& s);
+
+// The exact sRGB EOTF (IEC 61966-2-1) of an encoded value in [0, 1]; a table for the 256 byte
+// values, the formula between them.
+float SrgbDecode(float encoded);
+
+// linear: null (mode `fast`) takes texture bytes / 255 and vertex colours as stored; else the
+// meshes' LinearAlbedo (mode `path`), texels decoded before the bilinear filter, vertex colours
+// before interpolation.
 SurfacePoint Interpolate(const RayScene::Impl& s, const RayHit& hit, const Eigen::Vector3f& origin,
-                         const Eigen::Vector3f& dir);
+                         const Eigen::Vector3f& dir, const std::vector<LinearAlbedo>* linear = nullptr);
 
 // The path tracer's glTF 2.0 maps at the hit, where the mesh has them (TriangleMesh::UsesMap):
 // the metallic-roughness texel into roughness_scale / metallic_scale, and the normal texture

@@ -63,7 +63,7 @@ def make_mesh(name, positions, faces, normals, colors=None, uvs=None):
     mesh.polygons.foreach_set("use_smooth", np.ones(len(faces), dtype=bool))
     mesh.use_auto_smooth = True  # needed for custom normals in Blender 3.x
     mesh.normals_split_custom_set_from_vertices([tuple(n) for n in normals])
-    if colors is not None:  # FLOAT_COLOR: used as given (linear), as gtforge does with the bytes / 255
+    if colors is not None:  # FLOAT_COLOR: linear, already decoded by the caller as gtforge's mode path does
         attr = mesh.color_attributes.new("col", "FLOAT_COLOR", "POINT")
         rgba = np.concatenate([colors, np.ones((len(colors), 1))], axis=1).astype(np.float32)
         attr.data.foreach_set("color", rgba.ravel())
@@ -106,7 +106,7 @@ def set_albedo(nodes, links, socket, albedo, mat):
     else:
         tex = nodes.new("ShaderNodeTexImage")
         tex.image = bpy.data.images.load(value)
-        tex.image.colorspace_settings.name = "Non-Color"  # gtforge uses texel bytes / 255 as linear albedo
+        tex.image.colorspace_settings.name = "sRGB"  # gtforge's mode path decodes textures as sRGB (scene_spec.md)
         tex.interpolation = "Linear"
         links.new(tex.outputs["Color"], socket)
     return mat
@@ -256,6 +256,7 @@ def main():
     world_from_cam = add_camera(scene, cam, W, H)
 
     materials = {m["obj_id"]: m.get("material", {}) for m in spec["models"]}
+    model_paths = {m["obj_id"]: m["path"] for m in spec["models"]}
     meshes = {}
     for i, gt in enumerate(gts):
         oid = gt["obj_id"]
@@ -266,6 +267,8 @@ def main():
             nrm = np.stack([verts["nx"], verts["ny"], verts["nz"]], 1)
             m = materials[oid]
             cols = np.stack([verts["red"], verts["green"], verts["blue"]], 1) / 255.0 if "red" in names else None
+            if cols is not None and model_paths[oid].lower().endswith(".ply"):
+                cols = srgb_to_linear(cols)  # as gtforge's mode path: PLY colours sRGB, all others linear
             uvs = np.stack([verts["texture_u"], verts["texture_v"]], 1) if texture else None
             if "base_color" in m:
                 albedo = ("color", m["base_color"])
