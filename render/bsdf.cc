@@ -34,15 +34,16 @@ PbrBsdf::PbrBsdf(const PbrMaterial& m) {
   const float roughness = std::clamp(m.roughness, 0.0f, 1.0f);
   f0_dielectric_ = Eigen::Vector3f::Constant(0.08f * std::clamp(m.specular, 0.0f, 1.0f));
   f0_ = (1 - metallic) * f0_dielectric_ + metallic * base_;
+  // Filament's f90 = clamp(50 * mean(F0)): F0 = 0 (specular 0) reflects nothing even at grazing
+  // angles, so specular 0 + metallic 0 is exactly Lambert.
+  f90_ = std::min(1.0f, 50.0f * f0_.mean());
+  f90_dielectric_ = std::min(1.0f, 50.0f * f0_dielectric_.mean());
   diffuse_weight_ = 1 - metallic;
   delta_ = roughness < kMirrorRoughness;
   alpha_ = std::max(roughness * roughness, 1e-4f);
 }
 
-// Schlick with Filament's f90 = clamp(50 * mean(F0)): F0 = 0 (specular 0) reflects nothing even
-// at grazing angles, so specular 0 + metallic 0 is exactly Lambert.
-Eigen::Vector3f PbrBsdf::Fresnel(const Eigen::Vector3f& f0, float cos_theta) const {
-  const float f90 = std::min(1.0f, 50.0f * f0.mean());
+Eigen::Vector3f PbrBsdf::Fresnel(const Eigen::Vector3f& f0, float f90, float cos_theta) {
   const float m = 1 - std::clamp(cos_theta, 0.0f, 1.0f), m5 = (m * m) * (m * m) * m;
   return f0 + (Eigen::Vector3f::Constant(f90) - f0) * m5;
 }
@@ -60,62 +61,69 @@ float PbrBsdf::Lambda(const Eigen::Vector3f& w) const {
   return 0.5f * (-1 + std::sqrt(1 + alpha_ * alpha_ * tan2));
 }
 
-float PbrBsdf::SpecularProbability(const Eigen::Vector3f& wo) const {
-  const float spec = Luminance(Fresnel(f0_, wo.z()));
-  const float diff = diffuse_weight_ * Luminance(base_) * (1 - Luminance(Fresnel(f0_dielectric_, wo.z())));
-  if (spec <= 0) return 0;
-  if (diff <= 0) return 1;
-  return std::clamp(spec / (spec + diff), 0.05f, 0.95f);
-}
-
-Eigen::Vector3f PbrBsdf::Eval(const Eigen::Vector3f& wo, const Eigen::Vector3f& wi) const {
-  if (wo.z() <= 0 || wi.z() <= 0) return Eigen::Vector3f::Zero();
-  Eigen::Vector3f h = wo + wi;
-  if (h.squaredNorm() == 0) return Eigen::Vector3f::Zero();
-  h.normalize();
-  const float vdoth = wo.dot(h);
+PbrBsdf::View::View(const PbrBsdf& bsdf, const Eigen::Vector3f& wo) : b_(bsdf), wo_(wo), above_(wo.z() > 0) {
+  if (!above_) return;
   // The diffuse layer gets what the dielectric coat does not reflect towards the viewer,
   // 1 - F(n.wo): unlike glTF's 1 - F(wo.h) (up to 11% too bright at grazing views, checked by
   // quadrature) this never reflects more than arrives, as the white-furnace test checks.
-  Eigen::Vector3f f = diffuse_weight_ / kPi *
-                      (Eigen::Vector3f::Ones() - Fresnel(f0_dielectric_, wo.z())).cwiseProduct(base_);
-  if (!delta_) {
-    const float g2 = 1 / (1 + Lambda(wo) + Lambda(wi));
-    f += Fresnel(f0_, vdoth) * (D(h) * g2 / (4 * wo.z() * wi.z()));
+  const Eigen::Vector3f coat = Fresnel(b_.f0_dielectric_, b_.f90_dielectric_, wo.z());
+  diffuse_ = b_.diffuse_weight_ / kPi * (Eigen::Vector3f::Ones() - coat).cwiseProduct(b_.base_);
+  lambda_wo_ = b_.Lambda(wo);
+  const float spec = Luminance(Fresnel(b_.f0_, b_.f90_, wo.z()));
+  const float diff = b_.diffuse_weight_ * Luminance(b_.base_) * (1 - Luminance(coat));
+  specular_probability_ = spec <= 0 ? 0 : diff <= 0 ? 1 : std::clamp(spec / (spec + diff), 0.05f, 0.95f);
+}
+
+Eigen::Vector3f PbrBsdf::View::Specular(const Eigen::Vector3f& wi, const Eigen::Vector3f& h, float d) const {
+  const float g2 = 1 / (1 + lambda_wo_ + b_.Lambda(wi));
+  return Fresnel(b_.f0_, b_.f90_, wo_.dot(h)) * (d * g2 / (4 * wo_.z() * wi.z()));
+}
+
+Eigen::Vector3f PbrBsdf::View::EvalPdf(const Eigen::Vector3f& wi, float* pdf) const {
+  *pdf = 0;
+  if (!above_ || wi.z() <= 0) return Eigen::Vector3f::Zero();
+  Eigen::Vector3f h = wo_ + wi;
+  if (h.squaredNorm() == 0) return Eigen::Vector3f::Zero();
+  h.normalize();
+  Eigen::Vector3f f = diffuse_;
+  *pdf = (1 - specular_probability_) * wi.z() / kPi;
+  if (!b_.delta_) {
+    const float d = b_.D(h);
+    f += Specular(wi, h, d);
+    // D_wo(h) / (4 wo.h) with G1 = 1 / (1 + Lambda): visible-normal sampling's density.
+    if (specular_probability_ > 0) *pdf += specular_probability_ * d / (4 * wo_.z() * (1 + lambda_wo_));
   }
   return f;
 }
 
-float PbrBsdf::Pdf(const Eigen::Vector3f& wo, const Eigen::Vector3f& wi) const {
-  if (wo.z() <= 0 || wi.z() <= 0) return 0;
-  const float ps = SpecularProbability(wo);
-  float pdf = (1 - ps) * wi.z() / kPi;
-  if (!delta_ && ps > 0) {
-    const Eigen::Vector3f h = (wo + wi).normalized();
-    pdf += ps * D(h) / (4 * wo.z() * (1 + Lambda(wo)));  // D_wo(h) / (4 wo.h), G1 = 1 / (1 + Lambda)
-  }
+Eigen::Vector3f PbrBsdf::View::Eval(const Eigen::Vector3f& wi) const {
+  float pdf;
+  return EvalPdf(wi, &pdf);
+}
+
+float PbrBsdf::View::Pdf(const Eigen::Vector3f& wi) const {
+  float pdf;
+  EvalPdf(wi, &pdf);
   return pdf;
 }
 
-bool PbrBsdf::Sample(const Eigen::Vector3f& wo, float u0, float u1, float u2, BsdfSample* s) const {
-  if (wo.z() <= 0) return false;
-  const float ps = SpecularProbability(wo);
-  if (u0 < ps) {
-    if (delta_) {
-      s->wi = Eigen::Vector3f(-wo.x(), -wo.y(), wo.z());
-      s->f = Fresnel(f0_, wo.z()) / wo.z();
-      s->pdf = ps;
+bool PbrBsdf::View::Sample(float u0, float u1, float u2, BsdfSample* s) const {
+  if (!above_) return false;
+  if (u0 < specular_probability_) {
+    if (b_.delta_) {
+      s->wi = Eigen::Vector3f(-wo_.x(), -wo_.y(), wo_.z());
+      s->f = Fresnel(b_.f0_, b_.f90_, wo_.z()) / wo_.z();
+      s->pdf = specular_probability_;
       s->delta = true;
       return true;
     }
-    s->wi = Reflect(wo, SampleVisibleNormal(wo, alpha_, u1, u2));
+    s->wi = Reflect(wo_, SampleVisibleNormal(wo_, b_.alpha_, u1, u2));
   } else {
     s->wi = SampleCosineHemisphere(u1, u2);
   }
   s->delta = false;
   if (s->wi.z() <= 0) return false;
-  s->f = Eval(wo, s->wi);
-  s->pdf = Pdf(wo, s->wi);
+  s->f = EvalPdf(s->wi, &s->pdf);
   return s->pdf > 0;
 }
 

@@ -27,10 +27,34 @@ struct BsdfSample {
 class PbrBsdf {
  public:
   explicit PbrBsdf(const PbrMaterial& m);
-  Eigen::Vector3f Eval(const Eigen::Vector3f& wo, const Eigen::Vector3f& wi) const;
-  float Pdf(const Eigen::Vector3f& wo, const Eigen::Vector3f& wi) const;
-  // Picks the specular or diffuse lobe with u0, samples it with (u1, u2); false if no sample.
-  bool Sample(const Eigen::Vector3f& wo, float u0, float u1, float u2, BsdfSample* s) const;
+
+  // The BSDF seen from one direction wo: what depends on wo alone (the diffuse layer's value,
+  // Lambda(wo), the lobe selection probability) computed once per path vertex, for its light
+  // samples and its BSDF sample.
+  class View {
+   public:
+    View(const PbrBsdf& bsdf, const Eigen::Vector3f& wo);
+    Eigen::Vector3f Eval(const Eigen::Vector3f& wi) const;
+    // Eval and Pdf sharing the half vector and D.
+    Eigen::Vector3f EvalPdf(const Eigen::Vector3f& wi, float* pdf) const;
+    float Pdf(const Eigen::Vector3f& wi) const;
+    // Picks the specular or diffuse lobe with u0, samples it with (u1, u2); false if no sample.
+    bool Sample(float u0, float u1, float u2, BsdfSample* s) const;
+
+   private:
+    Eigen::Vector3f Specular(const Eigen::Vector3f& wi, const Eigen::Vector3f& h, float d) const;
+    const PbrBsdf& b_;
+    Eigen::Vector3f wo_, diffuse_;  // diffuse_: the Lambert layer's value (independent of wi)
+    float lambda_wo_ = 0, specular_probability_ = 0;
+    bool above_ = false;  // wo.z > 0
+  };
+  View ForView(const Eigen::Vector3f& wo) const { return View(*this, wo); }
+
+  Eigen::Vector3f Eval(const Eigen::Vector3f& wo, const Eigen::Vector3f& wi) const { return ForView(wo).Eval(wi); }
+  float Pdf(const Eigen::Vector3f& wo, const Eigen::Vector3f& wi) const { return ForView(wo).Pdf(wi); }
+  bool Sample(const Eigen::Vector3f& wo, float u0, float u1, float u2, BsdfSample* s) const {
+    return ForView(wo).Sample(u0, u1, u2, s);
+  }
   // Only a delta lobe: light sampling cannot contribute.
   bool IsDeltaOnly() const { return delta_ && diffuse_weight_ == 0; }
 
@@ -38,13 +62,14 @@ class PbrBsdf {
   static constexpr float kMirrorRoughness = 1e-2f;
 
  private:
-  float SpecularProbability(const Eigen::Vector3f& wo) const;
-  Eigen::Vector3f Fresnel(const Eigen::Vector3f& f0, float cos_theta) const;
+  // Schlick with f90 (precomputed per reflectance, see bsdf.cc).
+  static Eigen::Vector3f Fresnel(const Eigen::Vector3f& f0, float f90, float cos_theta);
   float D(const Eigen::Vector3f& h) const;
   float Lambda(const Eigen::Vector3f& w) const;
 
   Eigen::Vector3f base_, f0_;  // f0_: metal/dielectric mix of the normal-incidence reflectance
   Eigen::Vector3f f0_dielectric_;
+  float f90_ = 1, f90_dielectric_ = 1;
   float alpha_ = 0.25f, diffuse_weight_ = 1;  // (1 - metallic)
   bool delta_ = false;
 };

@@ -70,9 +70,10 @@ struct Tracer {
       }
       SurfacePoint p = Interpolate(scene.impl(), hit, o, d, &albedos);
       ApplyPbrMaps(scene.impl(), hit, &p);
-      const PbrBsdf bsdf(MaterialAt(hit, p));
+      const PbrMaterial material = MaterialAt(hit, p);
+      const PbrBsdf bsdf(material);
       if (first && depth == 0) {
-        first->albedo = MaterialAt(hit, p).base_color;
+        first->albedo = material.base_color;
         first->normal = p.shading_normal;
       }
       if (depth > opt.max_bounces) break;
@@ -81,24 +82,25 @@ struct Tracer {
       Eigen::Vector3f n = p.shading_normal;
       if (n.dot(wo_world) <= 1e-4f) n = p.geometric_normal;  // silhouettes of smooth normals
       const Frame frame(n);
-      const Eigen::Vector3f wo = frame.ToLocal(wo_world);
+      const PbrBsdf::View view = bsdf.ForView(frame.ToLocal(wo_world));
       const Eigen::Vector3f origin = p.position + p.geometric_normal * (1e-4f + 1e-5f * hit.t);
       for (int l = 0; l < lights.size() && !bsdf.IsDeltaOnly(); ++l) {
         const float u1 = Uniform01(rng), u2 = Uniform01(rng);
         LightSample ls;
         if (!lights.Sample(l, origin, u1, u2, &ls) || ls.wi.dot(p.geometric_normal) <= 0) continue;
         const Eigen::Vector3f wi = frame.ToLocal(ls.wi);
-        const Eigen::Vector3f f = bsdf.Eval(wo, wi) * std::max(0.0f, wi.z());
+        float bsdf_pdf = 0;
+        const Eigen::Vector3f f = view.EvalPdf(wi, &bsdf_pdf) * std::max(0.0f, wi.z());
         if (!(f.maxCoeff() > 0)) continue;
         ++rays;
         const float t_far = std::isinf(ls.distance) ? ls.distance : ls.distance * (1 - 1e-4f);
         if (scene.Occluded(origin, ls.wi, 0.f, t_far)) continue;
-        const float w = ls.delta ? 1.0f : PowerHeuristic(ls.pdf, bsdf.Pdf(wo, wi));
+        const float w = ls.delta ? 1.0f : PowerHeuristic(ls.pdf, bsdf_pdf);
         out += beta.cwiseProduct(f).cwiseProduct(ls.li) * (w / ls.pdf);
       }
       BsdfSample bs;
       const float u0 = Uniform01(rng), u1 = Uniform01(rng), u2 = Uniform01(rng);
-      if (!bsdf.Sample(wo, u0, u1, u2, &bs)) break;
+      if (!view.Sample(u0, u1, u2, &bs)) break;
       const Eigen::Vector3f wi_world = frame.FromLocal(bs.wi);
       if (wi_world.dot(p.geometric_normal) <= 0) break;  // below the true surface
       beta = beta.cwiseProduct(bs.f) * (std::abs(bs.wi.z()) / bs.pdf);
