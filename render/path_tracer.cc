@@ -138,10 +138,7 @@ float LinearToSrgb(float c) {
   return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1 / 2.4f) - 0.055f;
 }
 
-float SrgbToLinear(float c) {
-  c = std::clamp(c, 0.0f, 1.0f);
-  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
-}
+float SrgbToLinear(float c) { return SrgbDecode(c); }  // render/surface.h: one EOTF for all of render/
 
 Image8 EncodeSrgb8(const ImageF& linear) {
   Image8 out(linear.width, linear.height, linear.channels);
