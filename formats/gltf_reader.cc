@@ -248,7 +248,10 @@ class GltfReader {
                           (set == first || set == second ? ", which the primitive lacks" : ", a third uv set") + "; ignored");
       return 0;
     };
-    if (base_tex && uv_set(base_tex->texCoord, "baseColorTexture")) part.texture = Texture(base_tex->index, factor, &part.texture_key);
+    if (base_tex && uv_set(base_tex->texCoord, "baseColorTexture")) {
+      part.texture = Texture(base_tex->index, factor, &part.texture_key);
+      part.texture_factor = factor;
+    }
     if (const int set = mr_tex ? uv_set(mr_tex->texCoord, "metallicRoughnessTexture") : 0) {
       part.metallic_roughness_texture = Texture(mr_tex->index, Eigen::Vector3f::Ones(), &part.metallic_roughness_key);
       if (set == 2 && part.metallic_roughness_texture) part.uvs2_maps |= TriangleMesh::kMetallicRoughnessMap;

@@ -28,6 +28,7 @@ struct Tracer {
   const std::vector<InstanceMaterial>& materials;
   LightSet lights;
   float exposure_scale;
+  std::vector<LinearAlbedo> albedos;  // per mesh: texture / vertex-colour bytes to linear
 
   PbrMaterial MaterialAt(const RayHit& hit, const SurfacePoint& p) const {
     const InstanceMaterial& m = materials[hit.instance];
@@ -67,11 +68,12 @@ struct Tracer {
         sink += beta.cwiseProduct(le) * w;
         break;
       }
-      SurfacePoint p = Interpolate(scene.impl(), hit, o, d);
+      SurfacePoint p = Interpolate(scene.impl(), hit, o, d, &albedos);
       ApplyPbrMaps(scene.impl(), hit, &p);
-      const PbrBsdf bsdf(MaterialAt(hit, p));
+      const PbrMaterial material = MaterialAt(hit, p);
+      const PbrBsdf bsdf(material);
       if (first && depth == 0) {
-        first->albedo = MaterialAt(hit, p).base_color;
+        first->albedo = material.base_color;
         first->normal = p.shading_normal;
       }
       if (depth > opt.max_bounces) break;
@@ -80,24 +82,25 @@ struct Tracer {
       Eigen::Vector3f n = p.shading_normal;
       if (n.dot(wo_world) <= 1e-4f) n = p.geometric_normal;  // silhouettes of smooth normals
       const Frame frame(n);
-      const Eigen::Vector3f wo = frame.ToLocal(wo_world);
+      const PbrBsdf::View view = bsdf.ForView(frame.ToLocal(wo_world));
       const Eigen::Vector3f origin = p.position + p.geometric_normal * (1e-4f + 1e-5f * hit.t);
       for (int l = 0; l < lights.size() && !bsdf.IsDeltaOnly(); ++l) {
         const float u1 = Uniform01(rng), u2 = Uniform01(rng);
         LightSample ls;
         if (!lights.Sample(l, origin, u1, u2, &ls) || ls.wi.dot(p.geometric_normal) <= 0) continue;
         const Eigen::Vector3f wi = frame.ToLocal(ls.wi);
-        const Eigen::Vector3f f = bsdf.Eval(wo, wi) * std::max(0.0f, wi.z());
+        float bsdf_pdf = 0;
+        const Eigen::Vector3f f = view.EvalPdf(wi, &bsdf_pdf) * std::max(0.0f, wi.z());
         if (!(f.maxCoeff() > 0)) continue;
         ++rays;
         const float t_far = std::isinf(ls.distance) ? ls.distance : ls.distance * (1 - 1e-4f);
         if (scene.Occluded(origin, ls.wi, 0.f, t_far)) continue;
-        const float w = ls.delta ? 1.0f : PowerHeuristic(ls.pdf, bsdf.Pdf(wo, wi));
+        const float w = ls.delta ? 1.0f : PowerHeuristic(ls.pdf, bsdf_pdf);
         out += beta.cwiseProduct(f).cwiseProduct(ls.li) * (w / ls.pdf);
       }
       BsdfSample bs;
       const float u0 = Uniform01(rng), u1 = Uniform01(rng), u2 = Uniform01(rng);
-      if (!bsdf.Sample(wo, u0, u1, u2, &bs)) break;
+      if (!view.Sample(u0, u1, u2, &bs)) break;
       const Eigen::Vector3f wi_world = frame.FromLocal(bs.wi);
       if (wi_world.dot(p.geometric_normal) <= 0) break;  // below the true surface
       beta = beta.cwiseProduct(bs.f) * (std::abs(bs.wi.z()) / bs.pdf);
@@ -135,10 +138,7 @@ float LinearToSrgb(float c) {
   return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1 / 2.4f) - 0.055f;
 }
 
-float SrgbToLinear(float c) {
-  c = std::clamp(c, 0.0f, 1.0f);
-  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
-}
+float SrgbToLinear(float c) { return SrgbDecode(c); }  // render/surface.h: one EOTF for all of render/
 
 Image8 EncodeSrgb8(const ImageF& linear) {
   Image8 out(linear.width, linear.height, linear.channels);
@@ -172,7 +172,7 @@ PathTraceResult PathTraceFrame(const RayScene& scene, const PinholeCamera& camer
     throw std::invalid_argument("path tracer: " + std::to_string(mesh_materials.size()) + " materials for " +
                                 std::to_string(scene.instances().size()) + " instances");
   const Tracer tracer{scene, opt, mesh_materials, LightSet(opt.lights, opt.environment),
-                      std::exp2(opt.exposure)};
+                      std::exp2(opt.exposure), LinearAlbedos(scene.impl())};
   const int W = camera.width, H = camera.height;
   PathTraceResult out;
   out.radiance = ImageF(W, H, 3, 0.f);
