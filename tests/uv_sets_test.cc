@@ -158,7 +158,9 @@ TEST(UvSets, NormalMapOnSet1IsSampledWithSet1Coordinates) {
       if (!clean) continue;
       const cv::Vec3b base_texel = base.at<cv::Vec3b>(block0.y() * kBlock, block0.x() * kBlock);
       const cv::Vec3b normal_texel = normal.at<cv::Vec3b>(block1.y() * kBlock, block1.x() * kBlock);
-      for (int k = 0; k < 3; ++k) ASSERT_NEAR(r.albedo.at(x, y, k), base_texel[2 - k] / 255.0, 1e-5) << x << "," << y;
+      // glTF's baseColorTexture is sRGB-encoded: mode path decodes it (the sRGB EOTF, written out here).
+      const auto srgb = [](double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); };
+      for (int k = 0; k < 3; ++k) ASSERT_NEAR(r.albedo.at(x, y, k), srgb(base_texel[2 - k] / 255.0), 1e-5) << x << "," << y;
       const Eigen::Vector3d c(normal_texel[2] / 255.0 * 2 - 1, normal_texel[1] / 255.0 * 2 - 1, normal_texel[0] / 255.0 * 2 - 1);
       const Eigen::Vector3d expected = (c.x() * t + c.y() * b + c.z() * n).normalized();
       for (int k = 0; k < 3; ++k) ASSERT_NEAR(r.normal.at(x, y, k), expected[k], 1e-4) << x << "," << y;
