@@ -51,16 +51,23 @@ struct Pairs {
   double Rms() const { return count ? std::sqrt(sum_r2 / count) : -1; }
 };
 
+// The pixel of t that the camera point p projects to (K, rounded to the nearest pixel), if it
+// is inside the image and holds a valid point; -1 otherwise.
+long ProjectiveIndex(const Eigen::Vector3d& p, const DepthCloud& t, const Eigen::Matrix3d& K) {
+  if (!(p.z() > 0)) return -1;
+  const long u = std::lround(K(0, 0) * p.x() / p.z() + K(0, 2)), v = std::lround(K(1, 1) * p.y() / p.z() + K(1, 2));
+  if (u < 0 || v < 0 || u >= t.width || v >= t.height) return -1;
+  const size_t i = static_cast<size_t>(v) * t.width + u;
+  return t.valid[i] ? static_cast<long>(i) : -1;
+}
+
 Pairs Associate(const std::vector<Eigen::Vector3d>& model, const Rigid3& pose, const DepthCloud& t,
                 const Eigen::Matrix3d& K, double max_distance) {
   Pairs s;
   for (const Eigen::Vector3d& x : model) {
     const Eigen::Vector3d p = pose * x;
-    if (!(p.z() > 0)) continue;
-    const long u = std::lround(K(0, 0) * p.x() / p.z() + K(0, 2)), v = std::lround(K(1, 1) * p.y() / p.z() + K(1, 2));
-    if (u < 0 || v < 0 || u >= t.width || v >= t.height) continue;
-    const size_t i = static_cast<size_t>(v) * t.width + u;
-    if (!t.valid[i]) continue;
+    const long i = ProjectiveIndex(p, t, K);
+    if (i < 0) continue;
     const Eigen::Vector3d q = t.points[i].cast<double>(), n = t.normals[i].cast<double>();
     if ((p - q).norm() > max_distance) continue;
     const double r = (p - q).dot(n);
@@ -81,11 +88,8 @@ bool MedianDepthDifference(const std::vector<Eigen::Vector3d>& model, const Rigi
   std::vector<double> dz;
   for (const Eigen::Vector3d& x : model) {
     const Eigen::Vector3d p = pose * x;
-    if (!(p.z() > 0)) continue;
-    const long u = std::lround(K(0, 0) * p.x() / p.z() + K(0, 2)), v = std::lround(K(1, 1) * p.y() / p.z() + K(1, 2));
-    if (u < 0 || v < 0 || u >= t.width || v >= t.height) continue;
-    const size_t i = static_cast<size_t>(v) * t.width + u;
-    if (t.valid[i]) dz.push_back(t.points[i].z() - p.z());
+    const long i = ProjectiveIndex(p, t, K);
+    if (i >= 0) dz.push_back(t.points[i].z() - p.z());
   }
   if (static_cast<int>(dz.size()) < std::max(min_pairs, 1)) return false;
   std::nth_element(dz.begin(), dz.begin() + dz.size() / 2, dz.end());
